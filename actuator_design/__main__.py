@@ -1,0 +1,5 @@
+"""Allow ``python -m actuator_design``."""
+
+from actuator_design.cli.main import main
+
+raise SystemExit(main())

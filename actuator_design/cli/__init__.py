@@ -1,0 +1,1 @@
+"""The typer command-line face. Thin: parses options, calls the work layer, prints results."""

@@ -1,0 +1,13 @@
+"""Registry of the command groups; each lives in its own module and is imported here."""
+
+from __future__ import annotations
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    """Attach every command and command group to ``app``."""
+    from actuator_design.cli import literature_cmd, envelope_cmd
+
+    app.add_typer(literature_cmd.app, name="literature")
+    app.add_typer(envelope_cmd.app, name="envelope")

@@ -1,0 +1,104 @@
+"""Entry point of ``actuator-design``: builds the typer app and maps errors to exit codes.
+
+Only this module turns the package's exceptions into exit codes (see :mod:`actuator_design.errors`).
+Without ``--debug`` a failure prints one line on stderr and no traceback. ``--debug`` may stand
+anywhere on the command line; it is moved in front so the app callback receives it.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import typer
+
+from actuator_design import __version__
+from actuator_design.cli import commands
+from actuator_design.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE, ActuatorDesignError
+
+EXIT_CODES_HELP = (
+    "Exit codes: 0 ok, 1 a check failed, 2 usage error, 3 bad input data, 4 fit failure, "
+    "5 output cannot be written, 70 internal error, 130 interrupted. Add --debug anywhere to see tracebacks."
+)
+
+app = typer.Typer(
+    name="actuator-design",
+    help="Does an artificial muscle behave like skeletal muscle? Envelope checks, fits and design "
+    "reports after Klute, Czerniecki & Hannaford (2002).",
+    epilog=EXIT_CODES_HELP,
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"actuator-design {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    debug: bool = typer.Option(False, "--debug", help="Show full tracebacks on errors."),
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                 help="Print the version and exit."),
+) -> None:
+    """Global options."""
+
+
+commands.register(app)
+
+
+def _debug_requested(argv: list[str]) -> bool:
+    return "--debug" in argv or os.environ.get("ACTUATOR_DESIGN_DEBUG", "") not in ("", "0")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI and return its exit code.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments without the program name; defaults to ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The process exit code (documented in the README and in ``--help``).
+    """
+    args = list(sys.argv[1:] if argv is None else argv)
+    debug = _debug_requested(args)
+    if "--debug" in args:
+        args = ["--debug"] + [a for a in args if a != "--debug"]
+    try:
+        result = app(args=args, prog_name="actuator-design", standalone_mode=False)
+    except ActuatorDesignError as exc:
+        if debug:
+            raise
+        typer.echo(f"error: {exc.one_line()}", err=True)
+        return exc.exit_code
+    except typer.Exit as exc:
+        return exc.exit_code
+    except SystemExit as exc:
+        return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_USAGE
+    except KeyboardInterrupt:
+        typer.echo("error: interrupted; no output was replaced", err=True)
+        return EXIT_INTERRUPTED
+    except typer.Abort:
+        typer.echo("error: aborted", err=True)
+        return EXIT_INTERRUPTED
+    except Exception as exc:
+        # Usage errors of typer's command-line parser know how to show themselves (exit code 2).
+        if callable(getattr(exc, "show", None)) and isinstance(getattr(exc, "exit_code", None), int):
+            exc.show()
+            return exc.exit_code
+        if debug:
+            raise
+        typer.echo(f"error: internal error ({type(exc).__name__}: {' '.join(str(exc).split())}); "
+                   "rerun with --debug and report it", err=True)
+        return EXIT_INTERNAL
+    # In non-standalone mode click returns the code of a raised typer.Exit as the result.
+    return result if isinstance(result, int) else 0

@@ -1,0 +1,31 @@
+"""Pure, vectorized curve models. Every function takes and returns numpy arrays (or scalars).
+
+Conventions (Klute et al. 2002; Hill 1938): shortening (concentric) velocity is positive,
+lengthening (eccentric) negative. Normalized variables are ``l = L/Lo``, ``v = V/VLo`` and
+``f = F/FLo``.
+"""
+
+from actuator_design.models.force_length import force_length, force_length_vertex
+from actuator_design.models.force_velocity import (
+    eccentric_force,
+    eccentric_shape_constant,
+    force_velocity,
+    hill_force,
+    hill_force_normalized,
+    hill_velocity,
+    power_normalized,
+    unloaded_velocity,
+)
+
+__all__ = [
+    "force_length",
+    "force_length_vertex",
+    "hill_force",
+    "hill_force_normalized",
+    "hill_velocity",
+    "unloaded_velocity",
+    "eccentric_force",
+    "eccentric_shape_constant",
+    "force_velocity",
+    "power_normalized",
+]
