@@ -5,7 +5,22 @@ lengthening (eccentric) negative. Normalized variables are ``l = L/Lo``, ``v = V
 ``f = F/FLo``.
 """
 
+from actuator_design.models.damping import (
+    coulomb_friction,
+    linear_damper,
+    orifice_damper,
+    orifice_damper_coefficient,
+)
 from actuator_design.models.force_length import force_length, force_length_vertex
+from actuator_design.models.mckibben import (
+    ZERO_FORCE_BRAID_ANGLE_RAD,
+    chou_hannaford_force,
+    chou_hannaford_force_angle,
+    contraction_ratio,
+    effective_pressure,
+    tondu_lopez_force,
+    tondu_lopez_max_contraction,
+)
 from actuator_design.models.force_velocity import (
     eccentric_force,
     eccentric_shape_constant,
@@ -28,4 +43,15 @@ __all__ = [
     "eccentric_shape_constant",
     "force_velocity",
     "power_normalized",
+    "chou_hannaford_force",
+    "chou_hannaford_force_angle",
+    "contraction_ratio",
+    "effective_pressure",
+    "tondu_lopez_force",
+    "tondu_lopez_max_contraction",
+    "ZERO_FORCE_BRAID_ANGLE_RAD",
+    "coulomb_friction",
+    "linear_damper",
+    "orifice_damper",
+    "orifice_damper_coefficient",
 ]
