@@ -11,3 +11,5 @@ def register(app: typer.Typer) -> None:
 
     app.add_typer(literature_cmd.app, name="literature")
     app.add_typer(envelope_cmd.app, name="envelope")
+    from actuator_design.cli import check_cmd
+    app.command("check")(check_cmd.command)

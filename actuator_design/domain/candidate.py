@@ -1,0 +1,239 @@
+"""Candidate actuators: the curves an engineer brings to be compared with the muscle envelope.
+
+A :class:`Candidate` has up to two parts, each either *parametric* or *sampled*:
+
+- force-length: eq (1) constants :class:`ForceLengthParameters` (``k1, k2, k3``), or a
+  :class:`SampledCurve` of normalized points ``(l, f)`` (``l = L/Lo``, ``f = F/FLo``);
+- force-velocity: Hill constants :class:`ForceVelocityParameters` (``a_rel = a/FLo``,
+  ``b_rel = b/VLo``, optionally an eccentric asymptote), or a :class:`SampledCurve` of ``(v, f)``
+  with shortening positive (``v = V/VLo``); samples with ``v < 0`` form its eccentric branch.
+
+A part the candidate lacks is ``None`` and is reported "not assessed" by the comparator.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from actuator_design.errors import ValidationError
+
+FORCE_LENGTH = "force_length"
+FORCE_VELOCITY = "force_velocity"
+_ABSCISSA = {FORCE_LENGTH: "l", FORCE_VELOCITY: "v"}
+
+
+def _finite(name: str, value: float, source) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValidationError(f"parameter {name} = {value!r} is not a number; give a decimal number",
+                              source=source) from None
+    if not math.isfinite(number):
+        raise ValidationError(f"parameter {name} = {value!r} is not finite; give a finite number",
+                              source=source)
+    return number
+
+
+@dataclass(frozen=True)
+class ForceLengthParameters:
+    """Constants of the isometric force-length law, Klute et al. (2002) eq (1).
+
+    Attributes
+    ----------
+    k1, k2, k3 : float
+        ``f = k1 l**2 + k2 l + k3`` with ``l = L/Lo`` and ``f = F/FLo`` [dimensionless].
+    """
+
+    k1: float
+    k2: float
+    k3: float
+
+    def __post_init__(self):
+        for name in ("k1", "k2", "k3"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name), None))
+
+    def to_dict(self) -> dict:
+        """``{"kind": "parametric", "k1": …, "k2": …, "k3": …}``."""
+        return {"kind": "parametric", "k1": self.k1, "k2": self.k2, "k3": self.k3}
+
+
+@dataclass(frozen=True)
+class ForceVelocityParameters:
+    """Constants of the normalized Hill law, Klute et al. (2002) eq (2), and its eccentric branch.
+
+    Attributes
+    ----------
+    a_rel : float
+        ``a/FLo`` [dimensionless] (eq 3d).
+    b_rel : float
+        ``b/VLo`` [dimensionless] (eq 3e).
+    eccentric_asymptote : float or None
+        Force the lengthening branch tends to [F/FLo]; None when the candidate does not state one
+        (the eccentric criterion is then not assessed).
+    """
+
+    a_rel: float
+    b_rel: float
+    eccentric_asymptote: float | None = None
+
+    def __post_init__(self):
+        for name in ("a_rel", "b_rel"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name), None))
+        if self.eccentric_asymptote is not None:
+            object.__setattr__(self, "eccentric_asymptote",
+                               _finite("eccentric_asymptote", self.eccentric_asymptote, None))
+
+    def to_dict(self) -> dict:
+        """``{"kind": "parametric", "a_rel": …, "b_rel": …, "eccentric_asymptote": … or None}``."""
+        return {"kind": "parametric", "a_rel": self.a_rel, "b_rel": self.b_rel,
+                "eccentric_asymptote": self.eccentric_asymptote}
+
+
+@dataclass(frozen=True, eq=False)
+class SampledCurve:
+    """A curve given by samples, normalized: ``(l, f)`` or ``(v, f)``.
+
+    Attributes
+    ----------
+    kind : str
+        ``"force_length"`` (abscissa ``l = L/Lo``) or ``"force_velocity"`` (abscissa ``v = V/VLo``,
+        shortening positive, lengthening negative).
+    x : numpy.ndarray
+        Strictly increasing, finite abscissae (at least two).
+    f : numpy.ndarray
+        Finite normalized forces ``F/FLo``, same length as ``x``.
+    source : str or None
+        File the samples came from (named in error messages).
+    scales : Mapping[str, float]
+        Dimensional scales used to normalize, when the file was dimensional
+        (``lo_mm``, ``f0_n``, ``v0_mm_s``).
+
+    Raises
+    ------
+    ValidationError
+        Fewer than two samples, NaN or infinite values, or abscissae that are not strictly
+        increasing (duplicates or out of order).
+    """
+
+    kind: str
+    x: np.ndarray
+    f: np.ndarray
+    source: str | None = None
+    scales: Mapping[str, float] = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.kind not in _ABSCISSA:
+            raise ValueError(f"kind must be {FORCE_LENGTH!r} or {FORCE_VELOCITY!r}, not {self.kind!r}")
+        name = _ABSCISSA[self.kind]
+        x = np.asarray(self.x, dtype=float).ravel()
+        f = np.asarray(self.f, dtype=float).ravel()
+        if x.shape != f.shape:
+            raise ValidationError(f"{x.size} {name} values but {f.size} f values; give one f per {name}",
+                                  source=self.source)
+        if x.size < 2:
+            raise ValidationError(f"only {x.size} sample(s); a curve needs at least two points",
+                                  source=self.source)
+        for label, values in ((name, x), ("f", f)):
+            bad = np.flatnonzero(~np.isfinite(values))
+            if bad.size:
+                raise ValidationError(f"{label} is {values[bad[0]]} at sample {bad[0] + 1}; remove or "
+                                      "fill missing values", source=self.source)
+        steps = np.diff(x)
+        if (steps <= 0).any():
+            i = int(np.flatnonzero(steps <= 0)[0])
+            what = "duplicate" if steps[i] == 0 else "decreasing"
+            raise ValidationError(f"{what} {name} at samples {i + 1} and {i + 2} ({name} = {x[i]:g}, "
+                                  f"{x[i + 1]:g}); abscissae must be strictly increasing: sort the "
+                                  "file and average repeated points", source=self.source)
+        x.setflags(write=False)
+        f.setflags(write=False)
+        object.__setattr__(self, "x", x)
+        object.__setattr__(self, "f", f)
+        object.__setattr__(self, "scales", dict(self.scales))
+
+    def interpolate(self, x) -> np.ndarray:
+        """Linear interpolation of the samples; ``nan`` outside ``[x[0], x[-1]]`` (never extrapolated)."""
+        return np.interp(np.asarray(x, dtype=float), self.x, self.f, left=np.nan, right=np.nan)
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary (the samples themselves are listed as ``[x, f]`` pairs)."""
+        return {"kind": "sampled", "curve": self.kind, "n": int(self.x.size),
+                "range": [float(self.x[0]), float(self.x[-1])], "source": self.source,
+                "scales": dict(self.scales),
+                "samples": [[float(a), float(b)] for a, b in zip(self.x, self.f)]}
+
+
+ForceLengthPart = ForceLengthParameters | SampledCurve
+ForceVelocityPart = ForceVelocityParameters | SampledCurve
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A candidate actuator: a force-length part and/or a force-velocity part.
+
+    Attributes
+    ----------
+    name : str
+        Shown in tables and reports (by default the file stem).
+    force_length : ForceLengthParameters or SampledCurve or None
+    force_velocity : ForceVelocityParameters or SampledCurve or None
+    sources : tuple of str
+        Files the candidate was read from.
+    scales : Mapping[str, float]
+        Dimensional scales stated by the source (``lo_mm``, ``f0_n``, ``v0_mm_s``), for reports.
+    """
+
+    name: str
+    force_length: ForceLengthPart | None = None
+    force_velocity: ForceVelocityPart | None = None
+    sources: tuple[str, ...] = ()
+    scales: Mapping[str, float] = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.force_length is None and self.force_velocity is None:
+            where = self.sources[0] if self.sources else None
+            raise ValidationError("the candidate has neither a force-length nor a force-velocity part; "
+                                  "give k1, k2, k3 and/or a_rel, b_rel, or l,f / v,f samples",
+                                  source=where)
+        if isinstance(self.force_length, SampledCurve) and self.force_length.kind != FORCE_LENGTH:
+            raise ValueError("force_length samples must have kind 'force_length'")
+        if isinstance(self.force_velocity, SampledCurve) and self.force_velocity.kind != FORCE_VELOCITY:
+            raise ValueError("force_velocity samples must have kind 'force_velocity'")
+        object.__setattr__(self, "scales", dict(self.scales))
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        """The parametric constants the candidate has (``k1 … b_rel``), as a flat dict."""
+        out: dict[str, float] = {}
+        if isinstance(self.force_length, ForceLengthParameters):
+            out.update(k1=self.force_length.k1, k2=self.force_length.k2, k3=self.force_length.k3)
+        if isinstance(self.force_velocity, ForceVelocityParameters):
+            out.update(a_rel=self.force_velocity.a_rel, b_rel=self.force_velocity.b_rel)
+        return out
+
+    def combined(self, other: "Candidate", name: str | None = None) -> "Candidate":
+        """Join two candidates' parts; a part given by both is an error."""
+        for part in (FORCE_LENGTH, FORCE_VELOCITY):
+            if getattr(self, part) is not None and getattr(other, part) is not None:
+                raise ValidationError(f"both {self.name!r} and {other.name!r} give a {part.replace('_', '-')} "
+                                      "part; combine files that give different parts",
+                                      source=" + ".join(self.sources + other.sources))
+        return Candidate(name=name or f"{self.name}+{other.name}",
+                         force_length=self.force_length or other.force_length,
+                         force_velocity=self.force_velocity or other.force_velocity,
+                         sources=self.sources + other.sources,
+                         scales={**self.scales, **other.scales})
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict; missing parts are None."""
+        return {"name": self.name, "sources": list(self.sources), "scales": dict(self.scales),
+                "force_length": self.force_length.to_dict() if self.force_length else None,
+                "force_velocity": self.force_velocity.to_dict() if self.force_velocity else None}
+
+
+__all__ = ["Candidate", "ForceLengthParameters", "ForceVelocityParameters", "SampledCurve",
+           "FORCE_LENGTH", "FORCE_VELOCITY"]
