@@ -17,6 +17,17 @@ from typing import Iterable, Iterator
 from actuator_design.errors import OutputError
 
 
+def _same_file(a: Path, b: Path) -> bool:
+    """True when ``a`` and ``b`` name the same file (same inode, or same resolved path)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        try:
+            return a.resolve() == b.resolve()
+        except OSError:
+            return False
+
+
 def check_output_path(path: os.PathLike | str, *, inputs: Iterable[os.PathLike | str] = (),
                       force: bool = False) -> Path:
     """Validate an output path before any work is done.
@@ -43,10 +54,9 @@ def check_output_path(path: os.PathLike | str, *, inputs: Iterable[os.PathLike |
     """
     out = Path(path)
     for item in inputs:
-        with contextlib.suppress(OSError):
-            if Path(item).resolve() == out.resolve():
-                raise OutputError("refusing to write over an input file; choose another output path",
-                                  source=out)
+        if _same_file(Path(item), out):
+            raise OutputError("refusing to write over an input file; choose another output path",
+                              source=out)
     parent = out.parent if str(out.parent) else Path(".")
     if not parent.is_dir():
         raise OutputError(f"output directory '{parent}' does not exist; create it first", source=out)
