@@ -11,5 +11,8 @@ def register(app: typer.Typer) -> None:
 
     app.add_typer(literature_cmd.app, name="literature")
     app.add_typer(envelope_cmd.app, name="envelope")
+    from actuator_design.cli import import_cmd, inspect_cmd
+    app.command("import")(import_cmd.command)
+    app.command("inspect")(inspect_cmd.command)
     from actuator_design.cli import check_cmd
     app.command("check")(check_cmd.command)

@@ -1,0 +1,39 @@
+"""Options shared by ``import`` and ``inspect``: format, channel mapping, rig profile (stdlib + typer)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+FormatOption = typer.Option(
+    None, "--format", "-f", metavar="FORMAT",
+    help="Reader to use instead of detection: aurora_ddf, csv_generic, bluehill_csv, xlsx, tdms, parquet "
+         "(aliases: aurora, csv, bluehill, excel, labview).")
+MapOption = typer.Option(
+    None, "--map", "-m", metavar="COLUMN=CHANNEL",
+    help="Map a rig channel to a tidy column (time, length, force, velocity, activation, stim, trial); "
+         "a unit may follow in brackets: force=Load[kN]. Several items may follow one --map: "
+         "--map length=AI0 force=AI1 activation=Pressure.")
+ProfileOption = typer.Option(
+    None, "--profile", "-p", metavar="FILE",
+    help="TOML rig profile: channels, units, sign convention, gear ratios, zero offsets.")
+
+_MAP_ITEM = re.compile(r"^[A-Za-z_]+=.+")
+
+
+def split_paths_and_map(arguments: List[str], map_items: Optional[List[str]]) -> tuple[list[Path], list[str]]:
+    """Separate rig files from ``COLUMN=CHANNEL`` items that followed a ``--map`` on the command line.
+
+    ``--map length=AI0 force=AI1`` leaves ``force=AI1`` among the positional arguments; an argument that
+    looks like ``COLUMN=CHANNEL`` and is not an existing file is taken as a mapping item.
+    """
+    paths, items = [], list(map_items or [])
+    for argument in arguments:
+        if _MAP_ITEM.match(argument) and not Path(argument).exists():
+            items.append(argument)
+        else:
+            paths.append(Path(argument))
+    return paths, items

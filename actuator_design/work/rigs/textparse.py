@@ -1,0 +1,409 @@
+"""Layout analysis of delimited text tables and spreadsheets exported by test rigs.
+
+Rig exports put a parameter or comment block before the table, a names row, sometimes a separate units
+row (``(mm)``), then the data; European exports use ``;`` and decimal commas, Instron Bluehill quotes
+numbers with thousands separators (``"1,234.5"``). :func:`analyze_rows` finds the delimiter-independent
+structure from the first rows: where the names row, the units row and the data start, and which
+decimal and thousands separators the numbers use. :func:`split_label` takes ``length [mm]``,
+``length (mm)`` and ``F / N`` apart. :func:`read_delimited_chunks` then streams the data with pandas.
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+import warnings
+from dataclasses import dataclass
+from typing import Iterator, Sequence
+
+import numpy as np
+
+from actuator_design.errors import InputFileError
+from actuator_design.work.rigs.source import Channel, RawChunk, line_locator
+
+DELIMITERS = (",", ";", "\t", "|")
+_NAN_WORDS = {"nan", "na", "n/a", "inf", "+inf", "-inf", "infinity", "-infinity"}
+_EXP = r"(?:[eE][+-]?\d+)?"
+_PATTERNS = {
+    (".", None): re.compile(rf"^[+-]?(?:\d+\.?\d*|\.\d+){_EXP}$"),
+    (".", ","): re.compile(rf"^[+-]?(?:\d{{1,3}}(?:,\d{{3}})+(?:\.\d*)?|\d+\.?\d*|\.\d+){_EXP}$"),
+    (",", None): re.compile(rf"^[+-]?(?:\d+,?\d*|,\d+){_EXP}$"),
+    (",", "."): re.compile(rf"^[+-]?(?:\d{{1,3}}(?:\.\d{{3}})+(?:,\d*)?|\d+,?\d*|,\d+){_EXP}$"),
+}
+_LABEL_BRACKETS = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\[\]()]*)[\])]\s*$")
+_LABEL_SLASH = re.compile(r"^(?P<name>.+?)\s+/\s+(?P<unit>\S.*)$")
+_UNIT_CELL = re.compile(r"^\s*[\[(].*[\])]\s*$")
+
+
+def is_number(text: str, decimal: str = ".", thousands: str | None = None) -> bool:
+    """True when ``text`` is a number (or NaN/inf word) under the given separators."""
+    cell = text.strip()
+    if not cell:
+        return False
+    if cell.lower() in _NAN_WORDS:
+        return True
+    return bool(_PATTERNS[(decimal, thousands)].match(cell))
+
+
+def to_float(text: str, decimal: str = ".", thousands: str | None = None) -> float:
+    """Convert a number cell to float under the given separators (see :func:`is_number`)."""
+    cell = text.strip()
+    if cell.lower() in ("na", "n/a"):
+        return float("nan")
+    if thousands:
+        cell = cell.replace(thousands, "")
+    if decimal != ".":
+        cell = cell.replace(decimal, ".")
+    return float(cell)
+
+
+def split_label(label: str) -> tuple[str, str | None]:
+    """Split a column header into name and unit.
+
+    ``"length [mm]"``, ``"length (mm)"`` and ``"length / mm"`` give ``("length", "mm")``;
+    ``"stim"`` gives ``("stim", None)``.
+    """
+    text = str(label).strip()
+    for pattern in (_LABEL_BRACKETS, _LABEL_SLASH):
+        match = pattern.match(text)
+        if match and match.group("name").strip():
+            unit = match.group("unit").strip()
+            return match.group("name").strip(), unit or None
+    return text, None
+
+
+def split_rows(lines: Sequence[str], delimiter: str) -> list[list[str]]:
+    """Split text lines into fields with the csv module (double quotes honoured)."""
+    return [next(csv.reader([line], delimiter=delimiter), []) for line in lines]
+
+
+@dataclass
+class TableLayout:
+    """Where the parts of a rig table are.
+
+    Attributes
+    ----------
+    names_index : int
+        0-based row index of the names row.
+    units_index : int or None
+        0-based row index of the separate units row, if any.
+    data_index : int
+        0-based row index of the first data row.
+    names : list of str
+        Header cells.
+    units : list of str or None
+        Unit per column, from the header cell or the units row.
+    preamble : list of list of str
+        Rows before the names row (parameter block, comments).
+    decimal, thousands : str
+        Number separators of the data.
+    delimiter : str
+        Cell separator.
+    """
+
+    names_index: int
+    units_index: int | None
+    data_index: int
+    names: list[str]
+    units: list[str | None]
+    preamble: list[list[str]]
+    decimal: str = "."
+    thousands: str | None = None
+    delimiter: str = ","
+
+
+def choose_separators(cells: Sequence[str], delimiter: str) -> tuple[str, str | None]:
+    """Decide the decimal and thousands separators from sample data cells.
+
+    With a ``,`` delimiter the decimal is ``.`` and a ``,`` inside a (quoted) number is a thousands
+    separator. With ``;``, tab or ``|`` a cell like ``1,5`` votes for a decimal comma, ``1.5`` for a
+    decimal point; a cell holding both (``1.234,5`` or ``1,234.5``) fixes the order.
+    """
+    comma = point = 0
+    thousands = None
+    for cell in cells:
+        text = cell.strip()
+        if not re.search(r"\d", text):
+            continue
+        if "," in text and "." in text:
+            if text.rfind(",") > text.rfind("."):
+                comma += 1
+                thousands = "."
+            else:
+                point += 1
+                thousands = ","
+        elif "," in text:
+            comma += 1
+        elif "." in text:
+            point += 1
+    if delimiter == ",":
+        has_grouping = any(re.match(r"^[+-]?\d{1,3}(,\d{3})+(\.\d*)?$", c.strip()) for c in cells)
+        return ".", ("," if has_grouping else None)
+    decimal = "," if comma > point else "."
+    if thousands == decimal:
+        thousands = None
+    return decimal, thousands
+
+
+def _numeric_count(row: Sequence[str], decimal: str, thousands: str | None) -> int:
+    return sum(is_number(cell, decimal, thousands) for cell in row)
+
+
+def _looks_like_units_row(row: Sequence[str]) -> bool:
+    """A units row: every non-empty cell is bracketed like ``(mm)`` or is a unit pint knows."""
+    from actuator_design.units import normalize_unit_text, registry
+
+    cells = [c.strip() for c in row if c.strip()]
+    if not cells:
+        return False
+    if all(_UNIT_CELL.match(c) for c in cells):
+        return True
+    for cell in cells:
+        try:
+            registry().parse_units(normalize_unit_text(cell))
+        except Exception:  # pint raises several unrelated types for text that is not a unit
+            return False
+    return True
+
+
+def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delimiter: str = ",",
+                 line_of=lambda i: f"line {i + 1}") -> TableLayout:
+    """Find names row, units row, data start and number separators in the first rows of a table.
+
+    Parameters
+    ----------
+    rows : sequence of sequence of str
+        The first rows of the file (all of it when small), split into cells.
+    source : path-like
+        Named in error messages.
+    complete : bool
+        True when ``rows`` is the whole file (lets "header with no data" be told apart).
+    delimiter : str
+        The delimiter the rows were split with (affects the separators).
+    line_of : callable
+        Maps a 0-based row index to a place in the file for messages.
+
+    Returns
+    -------
+    TableLayout
+
+    Raises
+    ------
+    InputFileError
+        No header row, a header with no data rows, or no table at all.
+    """
+    nonblank = [i for i, row in enumerate(rows) if any(c.strip() for c in row)]
+    if not nonblank:
+        raise InputFileError("file holds no table (only blank lines); export the rig data again",
+                             source=source)
+    sample = [c for i in nonblank[-50:] for c in rows[i]]
+    decimal, thousands = choose_separators(sample, delimiter)
+    numeric = {i: _numeric_count(rows[i], decimal, thousands) for i in nonblank}
+    # Data rows: the trailing run of rows holding numbers (blank rows inside are allowed).
+    data_rows = []
+    for i in reversed(nonblank):
+        if numeric[i] == 0:
+            break
+        data_rows.append(i)
+    if not data_rows:
+        last = nonblank[-1]
+        raise InputFileError(f"header on {line_of(last)} has no data rows after it; export the "
+                             "recording again with its data" if complete else
+                             f"no numeric data rows found near {line_of(last)}; check the format",
+                             source=source, where=line_of(last))
+    first_data = data_rows[-1]
+    above = [i for i in nonblank if i < first_data]
+    if not above:
+        raise InputFileError(f"no header row: {line_of(first_data)} already holds numbers; add a header "
+                             "row naming the columns with units, like 'time [s],length [mm],force [N]'",
+                             source=source, where=line_of(first_data))
+    names_index = above[-1]
+    units_index = None
+    if len(above) >= 2 and _looks_like_units_row(rows[names_index]) \
+            and not _looks_like_units_row(rows[above[-2]]) and numeric[above[-2]] == 0 \
+            and len(rows[above[-2]]) >= len([c for c in rows[names_index] if c.strip()]):
+        units_index, names_index = names_index, above[-2]
+    labels = [c.strip() for c in rows[names_index]]
+    width = len(labels)
+    names, units = [], []
+    for label in labels:
+        name, unit = split_label(label)
+        names.append(name)
+        units.append(unit)
+    if units_index is not None:
+        unit_cells = [c.strip() for c in rows[units_index]] + [""] * width
+        for k in range(width):
+            cell = unit_cells[k]
+            while len(cell) >= 2 and cell[0] + cell[-1] in ("()", "[]"):
+                cell = cell[1:-1].strip()
+            if units[k] is None and cell:
+                units[k] = cell
+    return TableLayout(names_index=names_index, units_index=units_index, data_index=first_data,
+                       names=names, units=units, preamble=[list(rows[i]) for i in range(names_index)],
+                       decimal=decimal, thousands=thousands, delimiter=delimiter)
+
+
+def sniff_delimiter(lines: Sequence[str]) -> str:
+    """Pick the delimiter under which the last lines split into equally wide numeric rows."""
+    tail = [line for line in lines if line.strip()][-40:]
+    best, best_score = ",", (-1, -1)
+    for delimiter in DELIMITERS:
+        rows = split_rows(tail, delimiter)
+        decimal, thousands = choose_separators([c for r in rows for c in r], delimiter)
+        widths = [len(r) for r in rows]
+        width = max(set(widths), key=widths.count) if widths else 0
+        numeric_rows = sum(1 for r in rows if len(r) == width
+                           and all(is_number(c, decimal, thousands) or not c.strip() for c in r)
+                           and any(c.strip() for c in r))
+        score = (numeric_rows if width > 1 else 0, width)
+        if score > best_score:
+            best, best_score = delimiter, score
+    return best
+
+
+def make_channels(layout: TableLayout, *, source, line: str) -> list[Channel]:
+    """Channels from a layout's names and units; duplicate names are refused.
+
+    Raises
+    ------
+    InputFileError
+        Two columns share a name (case-insensitive).
+    """
+    channels: list[Channel] = []
+    seen: dict[str, int] = {}
+    for k, (name, unit) in enumerate(zip(layout.names, layout.units), start=1):
+        label = name if unit is None else f"{name} [{unit}]"
+        if not name:
+            name = f"column {k}"
+        key = name.casefold()
+        if key in seen:
+            raise InputFileError(f"duplicate column name '{name}' (columns {seen[key]} and {k}); rename "
+                                 "one of them in the header so each channel can be mapped",
+                                 source=source, where=line)
+        seen[key] = k
+        channels.append(Channel(name=name, unit=unit, label=label, position=k))
+    return channels
+
+
+def numeric_column(values, *, name: str, source, locate, decimal: str = ".",
+                   thousands: str | None = None) -> np.ndarray:
+    """Return a pandas column as float64, naming the first non-numeric cell if there is one.
+
+    Parameters
+    ----------
+    values : pandas.Series
+        A column as parsed by pandas (numeric, or text when some cell was not a number).
+    name : str
+        Column name for messages.
+    source : path-like
+    locate : callable
+        Row index within the chunk to a place in the file.
+
+    Raises
+    ------
+    InputFileError
+        A cell is not a number.
+    """
+    import pandas as pd
+
+    if pd.api.types.is_bool_dtype(values.dtype):
+        return values.to_numpy(dtype=np.float64)
+    if pd.api.types.is_numeric_dtype(values.dtype):
+        return values.to_numpy(dtype=np.float64, na_value=np.nan)
+    text = values.astype("string").str.strip()
+    if thousands:
+        text = text.str.replace(thousands, "", regex=False)
+    if decimal != ".":
+        text = text.str.replace(decimal, ".", regex=False)
+    converted = pd.to_numeric(text, errors="coerce")
+    bad = converted.isna() & text.notna() & (text != "")
+    if bad.any():
+        i = int(np.flatnonzero(bad.to_numpy())[0])
+        cell = str(values.iloc[i])[:40]
+        raise InputFileError(f"non-numeric value '{cell}' in column '{name}'; replace it with a number "
+                             "or leave the cell empty and drop the row", source=source,
+                             where=f"{locate(i)}, column '{name}'")
+    return converted.to_numpy(dtype=np.float64, na_value=np.nan)
+
+
+def read_delimited_chunks(path, *, encoding: str, layout: TableLayout, channels: Sequence[Channel],
+                          names: Sequence[str], chunksize: int, first_data_line: int,
+                          source) -> Iterator[RawChunk]:
+    """Stream the data rows of a delimited text table with pandas, as float64 channel arrays.
+
+    Parameters
+    ----------
+    path : path-like
+    encoding : str
+    layout : TableLayout
+    channels : sequence of Channel
+        All channels of the table (their positions select the columns).
+    names : sequence of str
+        Names of the channels to read.
+    chunksize : int
+        Rows per chunk.
+    first_data_line : int
+        1-based line number of the first data row (for messages).
+    source : path-like
+
+    Yields
+    ------
+    RawChunk
+
+    Raises
+    ------
+    InputFileError
+        A row has more cells than the header, a cell is not a number, or the text cannot be decoded.
+    """
+    import pandas as pd
+
+    by_name = {c.name: c for c in channels}
+    wanted = [by_name[n] for n in names]
+    col_names = [f"c{k}" for k in range(len(channels))]
+    try:
+        # All columns are parsed (no usecols) so that a row with more cells than the header is an error.
+        reader = pd.read_csv(
+            path, sep=layout.delimiter, decimal=layout.decimal, thousands=layout.thousands,
+            header=None, names=col_names, skiprows=first_data_line - 1,
+            skip_blank_lines=False, index_col=False, encoding=encoding, chunksize=chunksize,
+            quotechar='"', engine="c", dtype=None, na_values=[""],
+            keep_default_na=True, encoding_errors="strict",
+        )
+        start = 0
+        while True:
+            with warnings.catch_warnings():
+                # pandas only warns (and drops cells) when a first row has more cells than the header.
+                warnings.simplefilter("error", pd.errors.ParserWarning)
+                try:
+                    frame = next(reader)
+                except StopIteration:
+                    break
+                except pd.errors.ParserWarning:
+                    raise InputFileError(f"a row in the block starting at line {first_data_line + start} has "
+                                         f"more cells than the header's {len(channels)}; remove the extra "
+                                         "cells or name every column in the header", source=source,
+                                         where=f"line {first_data_line + start}") from None
+            locate = line_locator(first_data_line, start)
+            data = {c.name: numeric_column(frame[f"c{c.position - 1}"], name=c.name, source=source,
+                                           locate=locate, decimal=layout.decimal,
+                                           thousands=layout.thousands) for c in wanted}
+            yield RawChunk(data=data, start_row=start, locate=locate)
+            start += len(frame)
+    except InputFileError:
+        raise
+    except pd.errors.EmptyDataError:
+        return
+    except UnicodeDecodeError as exc:
+        raise InputFileError(f"text cannot be decoded as {encoding} near byte {exc.start}; re-save the "
+                             "file as UTF-8", source=source) from None
+    except (pd.errors.ParserError, ValueError, OverflowError) as exc:
+        message = " ".join(str(exc).split())
+        match = re.search(r"line (\d+), saw (\d+)", message)
+        where = None
+        if match:
+            where = f"line {int(match.group(1))}"
+            message = (f"row has {match.group(2)} cells but the header has {len(channels)}; remove the "
+                       "extra cells or fix the header")
+        else:
+            message = f"cannot parse the table ({message}); check the delimiter and the format"
+        raise InputFileError(message, source=source, where=where) from None

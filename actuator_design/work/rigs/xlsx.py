@@ -1,0 +1,150 @@
+"""Reader for Excel workbooks (``.xlsx``), the first worksheet, streamed with openpyxl.
+
+The sheet has the same shape as a rig CSV export (see :mod:`.csv_generic`): optional parameter rows,
+a names row (units as ``length [mm]`` or in a units row), then data. Numeric cells are used as stored;
+text cells holding numbers (``"1,5"``) are converted with the separators detected for the sheet.
+Places in messages are sheet rows (``row 7``) as Excel numbers them.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+from typing import Iterator
+
+import numpy as np
+
+from actuator_design.errors import InputFileError
+from actuator_design.work.rigs import csv_generic, textparse
+from actuator_design.work.rigs.source import FileProbe, RawChunk, RigSource
+
+READER = "xlsx"
+READER_VERSION = "1"
+_HEAD_ROWS = 400
+
+
+def sniff(probe: FileProbe) -> bool:
+    """True for a zip archive holding ``xl/workbook.xml``."""
+    if not probe.head.startswith(b"PK\x03\x04"):
+        return False
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(probe.path) as archive:
+            return "xl/workbook.xml" in archive.namelist()
+    except (zipfile.BadZipFile, OSError, ValueError, EOFError):
+        return False
+
+
+def _cell_text(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return str(int(value))
+    if isinstance(value, (int, float)):
+        return repr(float(value))
+    if isinstance(value, (_dt.datetime, _dt.date, _dt.time)):
+        return value.isoformat()
+    return str(value)
+
+
+def _open_sheet(path):
+    import openpyxl
+
+    try:
+        workbook = openpyxl.load_workbook(path, read_only=True, data_only=True)
+        sheet = workbook.worksheets[0]
+    except Exception as exc:  # openpyxl raises zip, XML and key errors alike for broken files
+        raise InputFileError(f"not a readable xlsx workbook ({type(exc).__name__}); open and re-save it in "
+                             "Excel, or export the sheet as CSV", source=path) from None
+    return workbook, sheet
+
+
+def open_source(probe: FileProbe) -> RigSource:
+    """Open the first worksheet of an xlsx workbook.
+
+    Parameters
+    ----------
+    probe : FileProbe
+
+    Returns
+    -------
+    RigSource
+
+    Raises
+    ------
+    InputFileError
+        Not a workbook, an empty sheet, no header, no data, duplicate column names.
+    """
+    source = probe.path
+    workbook, sheet = _open_sheet(source)
+    try:
+        head = []
+        for row in sheet.iter_rows(max_row=_HEAD_ROWS, values_only=True):
+            head.append([_cell_text(v) for v in row])
+        complete = len(head) < _HEAD_ROWS
+        sheet_name = sheet.title
+    except InputFileError:
+        raise
+    except Exception as exc:  # broken sheet XML surfaces only while iterating
+        raise InputFileError(f"worksheet cannot be read ({type(exc).__name__}); re-save the workbook",
+                             source=source) from None
+    finally:
+        workbook.close()
+    while head and not any(c.strip() for c in head[-1]):
+        head.pop()
+    if not head:
+        raise InputFileError("the first worksheet is empty; put the data on the first sheet",
+                             source=source)
+    layout = textparse.analyze_rows(head, source=source, complete=complete, delimiter="\t",
+                                    line_of=lambda i: f"row {i + 1}")
+    channels = textparse.make_channels(layout, source=source, line=f"row {layout.names_index + 1}")
+    header = csv_generic.parse_preamble(layout.preamble)
+    header["sheet"] = sheet_name
+    first_row = layout.data_index + 1
+
+    def read_chunks(names: list[str], chunksize: int) -> Iterator[RawChunk]:
+        by_name = {c.name: c for c in channels}
+        wanted = [by_name[n] for n in names]
+        book, ws = _open_sheet(source)
+        try:
+            buffer: list[tuple] = []
+            start = 0
+            for row in ws.iter_rows(min_row=first_row, values_only=True):
+                buffer.append(row)
+                if len(buffer) >= chunksize:
+                    yield _to_chunk(buffer, wanted, start, first_row, layout, source)
+                    start += len(buffer)
+                    buffer = []
+            if buffer:
+                yield _to_chunk(buffer, wanted, start, first_row, layout, source)
+        except InputFileError:
+            raise
+        except Exception as exc:  # broken sheet XML surfaces only while iterating
+            raise InputFileError(f"worksheet cannot be read ({type(exc).__name__}); re-save the "
+                                 "workbook", source=source) from None
+        finally:
+            book.close()
+
+    return RigSource(probe=probe, format=READER, reader_version=READER_VERSION, channels=channels,
+                     header=header, read_chunks=read_chunks)
+
+
+def _to_chunk(rows, wanted, start, first_row, layout, source) -> RawChunk:
+    data = {}
+    for channel in wanted:
+        k = channel.position - 1
+        values = np.empty(len(rows), dtype=np.float64)
+        for i, row in enumerate(rows):
+            cell = row[k] if k < len(row) else None
+            if cell is None or (isinstance(cell, str) and not cell.strip()):
+                values[i] = np.nan
+            elif isinstance(cell, (int, float)):
+                values[i] = float(cell)
+            elif isinstance(cell, str) and textparse.is_number(cell, layout.decimal, layout.thousands):
+                values[i] = textparse.to_float(cell, layout.decimal, layout.thousands)
+            else:
+                raise InputFileError(f"non-numeric value '{str(cell)[:40]}' in column '{channel.name}'; "
+                                     "replace it with a number or delete the row", source=source,
+                                     where=f"row {first_row + start + i}, column '{channel.name}'")
+        data[channel.name] = values
+    return RawChunk(data=data, start_row=start, locate=lambda i: f"row {first_row + start + i}")
