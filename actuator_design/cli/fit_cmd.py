@@ -1,0 +1,141 @@
+"""``actuator-design fit DATA``: fit eq (1) and/or Hill's eq (2) to a tidy bench table or rig file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from actuator_design.cli.common import JsonOption, console, emit_json, fmt
+from actuator_design.cli.rig_options import FormatOption, MapOption, ProfileOption
+
+LAWS = ("force-length", "force-velocity", "both")
+
+
+def command(
+    data: Path = typer.Argument(..., metavar="DATA",
+                                help="Tidy table (CSV or parquet, headers like 'length [mm]', 'force [N]', "
+                                     "'velocity [mm/s]', optional 'activation [kPa]', 'trial') or any rig "
+                                     "file `import` reads."),
+    law: str = typer.Option("both", "--law", metavar="LAW",
+                            help="force-length, force-velocity or both (fit every law the table has rows for)."),
+    lo: Optional[float] = typer.Option(None, "--lo", metavar="MM",
+                                       help="Optimal length Lo [mm]; default: the vertex of the fitted quadratic."),
+    f0: Optional[float] = typer.Option(None, "--f0", metavar="N",
+                                       help="FLo / F0 [N] at the maximal activation; default: fitted."),
+    v_lo: Optional[float] = typer.Option(None, "--v-lo", metavar="MM_S",
+                                         help="VLo [mm/s] for b_rel = b/VLo; default: VLo = fitted V0 "
+                                              "(then b_rel equals a_rel by construction)."),
+    bounds: str = typer.Option("none", "--bounds", metavar="ENVELOPE",
+                               help="none or an envelope name (klute2002: eq 3, erratum applied), "
+                                    "applied at the maximal activation."),
+    isometric_below: float = typer.Option(0.1, "--isometric-below", metavar="MM_S",
+                                          help="Rows with |velocity| up to this are isometric."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="FIT.json",
+                                          help="Write the fit as JSON (loadable by `check`)."),
+    force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
+    format: Optional[str] = FormatOption,
+    map_items: Optional[List[str]] = MapOption,
+    profile: Optional[Path] = ProfileOption,
+    as_json: bool = JsonOption,
+) -> None:
+    """Fit the force-length law (eq 1) and Hill's force-velocity law (eq 2) to bench data.
+
+    The laws are those of Klute, Czerniecki & Hannaford (2002); fits are convex, from sufficient
+    statistics, with the force-velocity fit refined to the force residual.
+
+    Rows: force-length uses isometric rows (no velocity column, or |velocity| <= --isometric-below);
+    force-velocity uses rows with a velocity (V >= 0 for Hill's law, isometric rows anchoring F0;
+    V < 0 for the eccentric asymptote), leaving out isometric rows farther than 2 % from Lo. With an
+    activation column each level is fitted and the highest counts as maximal; --f0, --v-lo and
+    --bounds apply to that level. Exit codes: 0 ok, 3 bad input, 4 fit failure, 5 output not written.
+    """
+    from actuator_design.errors import UsageError
+    from actuator_design.outputs import check_output_path, write_text_atomic
+
+    if law not in LAWS:
+        raise UsageError(f"--law must be one of {', '.join(LAWS)}, not {law!r}")
+    for name, value in (("--lo", lo), ("--f0", f0), ("--v-lo", v_lo)):
+        if value is not None and not value > 0:
+            raise UsageError(f"{name} must be a positive number, not {value:g}")
+    if not isometric_below >= 0:
+        raise UsageError(f"--isometric-below must be >= 0 mm/s, not {isometric_below:g}")
+    if output is not None:
+        check_output_path(output, inputs=[data], force=force)
+
+    import json
+
+    from actuator_design.work.fitting.table import fit_table
+    from actuator_design.work.rigs import iter_bench_chunks
+
+    chunks = iter_bench_chunks(data, format=format, mapping=map_items or None, profile=profile)
+    report = fit_table(chunks, law=law, lo=None if lo is None else lo / 1e3, f0=f0,
+                       v_lo=None if v_lo is None else v_lo / 1e3,
+                       bounds=None if bounds.strip().lower() == "none" else bounds,
+                       isometric_velocity=isometric_below / 1e3, source=str(data))
+    doc = report.to_dict()
+    if output is not None:
+        write_text_atomic(output, json.dumps(doc, indent=2, ensure_ascii=False, allow_nan=False) + "\n")
+    if as_json:
+        emit_json(doc)
+        return
+    _print_human(doc, output)
+
+
+def _print_human(doc: dict, output: Optional[Path]) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    out = console()
+    fl, fv = doc["force_length"], doc["force_velocity"]
+    if fl is not None:
+        table = Table(title="Force-length, eq (1)" + _level(fl))
+        for column in ("k1", "k2", "k3", "Lo [mm]", "FLo [N]", "RMS [N]", "R²", "n", "status"):
+            table.add_column(escape(column))
+        table.add_row(fmt(fl["k1"]), fmt(fl["k2"]), fmt(fl["k3"]), f"{fmt(fl['lo_mm'])} ({fl['lo_source']})",
+                      f"{fmt(fl['f0_n'])} ({fl['f0_source']})", fmt(fl["rms_n"]), fmt(fl["r2"], 6),
+                      str(fl["n"]), fl["status"])
+        out.print(table)
+        _print_extras(out, fl)
+    if fv is not None:
+        table = Table(title="Force-velocity, Hill eq (2)" + _level(fv))
+        for column in ("solution", "a_rel", "b_rel", "F0 [N]", "V0 [mm/s]", "b [mm/s]", "RMS [N]"):
+            table.add_column(escape(column))
+        for name in ("algebraic", "refined"):
+            s = fv[name]
+            table.add_row(name, fmt(s["a_rel"]), fmt(s["b_rel"]), fmt(s["f0_n"]), fmt(s["v0_mm_s"]),
+                          fmt(s["b_mm_s"]), fmt(s["rms_n"]))
+        out.print(table)
+        out.print(f"R² {fmt(fv['r2'], 6)}, n {fv['n']}, b_rel against "
+                  f"{'the given VLo' if fv['b_rel_reference'] == 'v_lo' else 'V0 (equals a_rel by construction)'}")
+        if fv["eccentric"] is not None:
+            e = fv["eccentric"]
+            out.print(f"Eccentric asymptote {fmt(e['asymptote'])} F0 (95% {fmt(e['ci95'][0])}–{fmt(e['ci95'][1])}, "
+                      f"n {e['n']}, slope ratio {fmt(e['slope_ratio'])} held fixed)")
+        _print_extras(out, fv)
+    if doc["activation"] is not None:
+        levels = ", ".join(fmt(level["activation"]) for level in doc["activation"]["levels"])
+        out.print(f"Activation levels fitted: {levels} {doc['activation']['unit'] or ''}")
+    for note in doc["notes"]:
+        out.print(f"note: {escape(note)}")
+    if output is not None:
+        out.print(f"wrote {output}")
+
+
+def _level(fit: dict) -> str:
+    return "" if fit.get("activation") is None else f" at activation {fit['activation']:g}"
+
+
+def _print_extras(out, fit: dict) -> None:
+    from rich.markup import escape
+
+    if fit["active_bounds"]:
+        active = ", ".join(f"{b['param']} {b['side']} {fmt(b['bound'])}" for b in fit["active_bounds"])
+        out.print(f"active bounds: {active}")
+    if fit["ci95"]:
+        out.print("95% intervals: " + ", ".join(f"{p} \\[{fmt(lo)}, {fmt(hi)}]" for p, (lo, hi) in fit["ci95"].items()))
+    for warning in fit["warnings"]:
+        out.print(f"[bold yellow]warning:[/] {escape(warning)}")
+    for note in fit["notes"]:
+        out.print(f"note: {escape(note)}")

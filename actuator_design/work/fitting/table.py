@@ -1,0 +1,256 @@
+"""Fitting a tidy bench table (see :mod:`actuator_design.work.rigs.tidy`): which rows feed which law.
+
+Rules
+-----
+* **Force-length** uses the *isometric* rows: all rows when the table has no ``velocity`` column,
+  otherwise rows with ``|velocity| <= isometric_velocity`` (default 0.1 mm/s).
+* **Force-velocity** uses the rows with a ``velocity`` column value: shortening (``V >= 0``,
+  isometric rows included, they anchor F0) for Hill's law and lengthening (``V < 0``) for the
+  eccentric asymptote. When Lo is known (``lo`` given, or fitted by the force-length fit of the
+  same level) and the table has a ``length`` column, isometric rows farther than 2 % from Lo are
+  left out of the force-velocity fit: they belong to the force-length curve, not to F0.
+* ``law="both"`` fits every law the table has rows for and says which was skipped; asking for one
+  law whose rows are missing is an error.
+* **Activation levels.** With an ``activation`` column each level is fitted separately. Values
+  closer than 1 % of the activation range form one level (a measured drive wobbles). The highest
+  level counts as maximal: its fits are the report's ``force_length``/``force_velocity`` (the ones
+  ``check`` scores). ``lo`` applies to every level (it is geometry); ``f0``, ``v_lo`` and the bounds
+  apply to the maximal level only (the envelope describes maximal activation), lower levels fit F0
+  and take VLo = V0. A failed fit at a lower level becomes a note; at the maximal level it raises.
+* The ``trial`` and ``time`` columns are not used by the fits. Duplicated rows count as separate
+  samples.
+
+The table may be one DataFrame or an iterable of chunks (:func:`actuator_design.work.rigs.iter_bench_chunks`):
+force-length rows are reduced to sufficient statistics chunk by chunk, while force-velocity rows
+(velocity, force, length: 24 bytes per row) are collected: which isometric rows anchor F0 depends on
+Lo, known only after the force-length fit, and the eccentric asymptote is fitted on its samples.
+(The concentric Hill fit itself does not need them: above 65536 samples it is refined on velocity
+bins, and :func:`~.force_velocity_fit.solve_force_velocity` fits merged chunk statistics.)
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+
+import numpy as np
+
+from actuator_design.domain.fit_result import FitReport, LevelFit
+from actuator_design.errors import ActuatorDesignError, ValidationError
+from actuator_design.work.fitting.force_length_fit import solve_force_length
+from actuator_design.work.fitting.force_velocity_fit import fit_force_velocity
+from actuator_design.work.fitting.sufficient_stats import reduce_force_length
+
+LAWS = ("force-length", "force-velocity", "both")
+DEFAULT_ISOMETRIC_VELOCITY = 1e-4      # m/s
+LEVEL_TOLERANCE = 0.01                 # fraction of the activation range
+FV_LENGTH_WINDOW = 0.02                # isometric rows within 2 % of Lo anchor F0
+
+
+def group_levels(values) -> list[np.ndarray]:
+    """Cluster activation values: sorted values with gaps <= 1 % of the range join one level.
+
+    Parameters
+    ----------
+    values : array_like
+        Distinct activation values.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        The members of each level, ascending.
+    """
+    values = np.unique(np.asarray(values, dtype=float))
+    if values.size <= 1:
+        return [values]
+    gap = LEVEL_TOLERANCE * (values[-1] - values[0])
+    cuts = np.flatnonzero(np.diff(values) > gap) + 1
+    return np.split(values, cuts)
+
+
+class _Accumulator:
+    """Per exact activation value: force-length statistics and force-velocity samples."""
+
+    def __init__(self, isometric_velocity, source):
+        self.isometric_velocity = isometric_velocity
+        self.source = source
+        self.fl_stats = {}
+        self.fv = defaultdict(lambda: ([], [], []))
+        self.reference = None
+        self.columns = set()
+        self.activation_unit = None
+        self.rows = 0
+
+    def add(self, frame) -> None:
+        cols = set(frame.columns)
+        self.columns |= cols
+        meta = frame.attrs.get("actuator_design", {}) if hasattr(frame, "attrs") else {}
+        self.activation_unit = self.activation_unit or meta.get("activation_unit")
+        if "force" not in cols:
+            raise ValidationError("the table has no 'force' column; map a force channel (e.g. --map force=AI1)",
+                                  source=self.source)
+        self.rows += len(frame)
+        force = frame["force"].to_numpy(dtype=float)
+        level = frame["activation"].to_numpy(dtype=float) if "activation" in cols else np.full(len(frame), math.nan)
+        velocity = frame["velocity"].to_numpy(dtype=float) if "velocity" in cols else None
+        length = frame["length"].to_numpy(dtype=float) if "length" in cols else None
+        iso = np.ones(len(frame), dtype=bool) if velocity is None else np.abs(velocity) <= self.isometric_velocity
+        for value in np.unique(level) if "activation" in cols else [math.nan]:
+            rows = np.ones(len(frame), dtype=bool) if math.isnan(value) else level == value
+            fl_rows = rows & iso
+            if length is not None and fl_rows.any():
+                stats = reduce_force_length(length[fl_rows], force[fl_rows], reference=self.reference,
+                                            source=self.source)
+                self.reference = self.reference or stats
+                key = float(value)
+                self.fl_stats[key] = stats if key not in self.fl_stats else self.fl_stats[key].merge(stats)
+            if velocity is not None and rows.any():
+                v_list, f_list, l_list = self.fv[float(value)]
+                v_list.append(velocity[rows])
+                f_list.append(force[rows])
+                l_list.append(length[rows] if length is not None else np.full(int(rows.sum()), math.nan))
+
+
+def _merged_stats(acc, members):
+    stats = [acc.fl_stats[m] for m in members if m in acc.fl_stats]
+    if not stats:
+        return None
+    total = stats[0]
+    for s in stats[1:]:
+        total = total.merge(s)
+    return total
+
+
+def _fv_samples(acc, members):
+    parts = [acc.fv[m] for m in members if m in acc.fv]
+    if not parts:
+        return None
+    return tuple(np.concatenate([a for part in parts for a in part[i]]) for i in range(3))
+
+
+def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=None,
+              isometric_velocity: float = DEFAULT_ISOMETRIC_VELOCITY, source=None) -> FitReport:
+    """Fit eq (1) and/or eq (2) to a tidy bench table, per activation level (rules in the module doc).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame or iterable of pandas.DataFrame
+        Tidy columns in SI (``length`` [m], ``force`` [N], ``velocity`` [m/s], ``activation``).
+    law : str
+        ``"force-length"``, ``"force-velocity"`` or ``"both"``.
+    lo : float, optional
+        Lo [m], every level.
+    f0 : float, optional
+        FLo/F0 [N] at the maximal level.
+    v_lo : float, optional
+        VLo [m/s] at the maximal level.
+    bounds : None, str or mapping
+        Bounds at the maximal level (see :func:`actuator_design.work.fitting.bounds.resolve_bounds`).
+    isometric_velocity : float
+        Rows with ``|velocity|`` up to this [m/s] are isometric.
+    source : str, optional
+        The data file, named in messages and stored in the report.
+
+    Returns
+    -------
+    FitReport
+
+    Raises
+    ------
+    ValidationError, FitError
+    """
+    if law not in LAWS:
+        raise ValidationError(f"unknown law {law!r}; use one of {', '.join(LAWS)}")
+    import pandas as pd
+
+    chunks = [table] if isinstance(table, pd.DataFrame) else table
+    acc = _Accumulator(isometric_velocity, source)
+    for frame in chunks:
+        acc.add(frame)
+    if acc.rows == 0:
+        raise ValidationError("the table has no rows", source=source)
+    want_fl = law in ("force-length", "both")
+    want_fv = law in ("force-velocity", "both")
+    notes = []
+    if want_fl and not acc.fl_stats:
+        why = "no 'length' column" if "length" not in acc.columns else "no isometric rows (|velocity| <= " \
+              f"{isometric_velocity * 1e3:g} mm/s)"
+        if law == "force-length":
+            raise ValidationError(f"cannot fit force-length: {why}", source=source)
+        notes.append(f"force-length not fitted: {why}")
+        want_fl = False
+    if want_fv and not acc.fv:
+        if law == "force-velocity":
+            raise ValidationError("cannot fit force-velocity: the table has no 'velocity' column", source=source)
+        notes.append("force-velocity not fitted: the table has no 'velocity' column")
+        want_fv = False
+    if not (want_fl or want_fv):
+        raise ValidationError("nothing to fit: " + "; ".join(notes), source=source)
+
+    has_activation = "activation" in acc.columns
+    values = sorted(set(acc.fl_stats) | set(acc.fv))
+    groups = group_levels(values) if has_activation else [np.array([math.nan])]
+    levels = []
+    for index, members in enumerate(groups):
+        maximal = index == len(groups) - 1
+        activation = float(np.median(members)) if has_activation else None
+        label = f"activation {activation:g} {acc.activation_unit or ''}".strip() if has_activation else ""
+        try:
+            fl, fv = _fit_level(acc, members.tolist() if has_activation else [math.nan], want_fl, want_fv,
+                                lo=lo, f0=f0 if maximal else None, v_lo=v_lo if maximal else None,
+                                bounds=bounds if maximal else None, activation=activation, source=source,
+                                notes=notes, label=label)
+        except ActuatorDesignError as exc:
+            if maximal:
+                if label:
+                    raise type(exc)(f"{label} (maximal): {exc.message}", source=exc.source,
+                                    where=exc.where) from exc
+                raise
+            notes.append(f"{label}: not fitted: {exc.message}")
+            fl = fv = None
+        levels.append(LevelFit(activation if activation is not None else math.nan, fl, fv))
+    top = levels[-1]
+    if has_activation:
+        _note_maximal(levels, notes, acc.activation_unit)
+    return FitReport(top.force_length, top.force_velocity, tuple(levels) if has_activation else (),
+                     float(top.activation) if has_activation else None, acc.activation_unit if has_activation else None,
+                     None if source is None else str(source), tuple(notes))
+
+
+def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activation, source, notes, label):
+    prefix = f"{label}: " if label else ""
+    fl = fv = None
+    key_members = [float(m) for m in members]
+    if want_fl:
+        stats = _merged_stats(acc, key_members)
+        if stats is None:
+            notes.append(f"{prefix}force-length not fitted: no isometric rows")
+        else:
+            fl = solve_force_length(stats, lo=lo, f_lo=f0, bounds=bounds, activation=activation, source=source)
+    if want_fv:
+        samples = _fv_samples(acc, key_members)
+        if samples is None:
+            notes.append(f"{prefix}force-velocity not fitted: no velocity rows")
+        else:
+            V, F, L = samples
+            lo_known = lo if lo is not None else (fl.lo_m if fl is not None else None)
+            if lo_known is not None and np.isfinite(L).all():
+                far_isometric = (np.abs(V) <= acc.isometric_velocity) & (np.abs(L / lo_known - 1) > FV_LENGTH_WINDOW)
+                if far_isometric.any():
+                    notes.append(f"{prefix}{int(far_isometric.sum())} isometric rows farther than 2% from Lo "
+                                 "were left out of the force-velocity fit")
+                    V, F = V[~far_isometric], F[~far_isometric]
+            fv = fit_force_velocity(V, F, f0=f0, v_lo=v_lo, bounds=bounds, activation=activation, source=source)
+    return fl, fv
+
+
+def _note_maximal(levels, notes, unit):
+    top = levels[-1]
+    unit = unit or ""
+    notes.append(f"maximal activation: {top.activation:g} {unit}".rstrip() + " (the highest level)")
+    fl_forces = [(lv.force_length.f0_n, lv.activation) for lv in levels if lv.force_length is not None]
+    if fl_forces and top.force_length is not None:
+        strongest = max(fl_forces)
+        if strongest[1] != top.activation:
+            notes.append(f"the largest FLo ({strongest[0]:.4g} N) is at activation {strongest[1]:g} {unit}, "
+                         "not at the maximal level".replace("  ", " "))
