@@ -1,0 +1,73 @@
+"""``actuator-design extract``: rig files -> steady-state force-length / force-velocity points."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from actuator_design.cli.common import JsonOption, console, emit_json, fmt
+from actuator_design.cli.rig_options import FormatOption, MapOption, ProfileOption, split_paths_and_map
+
+
+def command(
+    rigfiles: List[str] = typer.Argument(..., metavar="RIGFILE...", help="Rig files (any format `import` reads)."),
+    protocol: str = typer.Option("auto", "--protocol", metavar="auto|isometric|isotonic|isovelocity",
+                                 help="Protocol of every trial; auto decides per trial from the data."),
+    window: Optional[List[str]] = typer.Option(
+        None, "--window", metavar="T0:T1",
+        help="Explicit window [s]; overrides trial and window detection (repeat for several)."),
+    at_length: Optional[float] = typer.Option(None, "--at-length", metavar="MM",
+                                              help="Length [mm] at which isovelocity ramps are evaluated."),
+    format: Optional[str] = FormatOption,
+    map_items: Optional[List[str]] = MapOption,
+    profile: Optional[Path] = ProfileOption,
+    json_out: bool = JsonOption,
+    output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="points.csv",
+                                          help="Write the points as CSV (units in the column names)."),
+    force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
+) -> None:
+    """Extract steady-state points (isometric plateaus, quick-release and ramp velocities) from rig files.
+
+    Trials come from the trial column, the Aurora protocol array or the stim channel; --window overrides.
+    Each point keeps its file, trial, protocol, window and diagnostics (noise, drift, passive force).
+    """
+    from actuator_design.errors import OutputError
+    from actuator_design.outputs import check_output_path, write_text_atomic
+    from actuator_design.work.extract import ExtractSettings, points_frame, points_from_rigs
+
+    paths, items = split_paths_and_map(rigfiles, map_items)
+    if output is not None:
+        if any(p.resolve() == output.resolve() for p in paths):
+            raise OutputError("refusing to write over an input file; choose another output path", source=output)
+        check_output_path(output, inputs=paths, force=force)
+    settings = ExtractSettings(at_length_m=None if at_length is None else at_length * 1e-3)
+    points = points_from_rigs(paths, protocol=protocol, window=window or None, format=format,
+                              mapping=items or None, profile=profile, settings=settings)
+    if output is not None:
+        write_text_atomic(output, points_frame(points).to_csv(index=False, lineterminator="\n"))
+    if json_out:
+        emit_json({"sources": [str(p) for p in paths], "protocol": protocol,
+                   "points": [p.to_dict() for p in points]})
+        return
+    from rich.table import Table
+
+    table = Table(title=f"{len(points)} point(s)")
+    for name in ("source", "trial", "protocol", "role", "window [s]", "length [mm]", "force [N]",
+                 "velocity [mm/s]", "activation", "passive [N]", "noise [N]", "drift"):
+        table.add_column(name)
+    for p in points:
+        d = p.to_dict()
+        diag = d["diagnostics"]
+        drift = diag.get("velocity_drift_mm_s")
+        drift_text = f"{fmt(drift)} mm/s" if drift is not None else f"{fmt(diag.get('force_drift_n'))} N"
+        table.add_row(Path(d["source"]).name, str(d["trial"]), d["protocol"], d["role"],
+                      f"{d['window_s'][0]:.3f}–{d['window_s'][1]:.3f}", fmt(d["length_mm"], 5),
+                      fmt(d["force_n"], 5), fmt(d["velocity_mm_s"], 4),
+                      "—" if d["activation"] is None else f"{d['activation']:.4g} {d['activation_unit'] or ''}",
+                      fmt(d["passive_force_n"]), fmt(diag.get("force_noise_n"), 3), drift_text)
+    out = console()
+    out.print(table)
+    if output is not None:
+        out.print(f"wrote {output}")

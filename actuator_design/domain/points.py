@@ -1,0 +1,105 @@
+"""Steady-state points extracted from bench recordings: what the force-length and force-velocity fits use.
+
+A :class:`BenchPoint` is one (length, force, velocity) triple taken from one trial of one rig file, with
+the link back to where it came from (file, trial, protocol, time window) and the diagnostics of the
+window it was taken over, so a report can show how each point was obtained. Internally SI (m, N, m/s,
+activation in the SI unit of its kind); ``to_dict()`` carries the unit in the key (``length_mm``,
+``force_n``, ``velocity_mm_s``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+PROTOCOLS = ("isometric", "isotonic", "isovelocity")
+ROLES = ("active", "passive")
+
+
+def _num(value):
+    """JSON-safe float (None for None/NaN/inf)."""
+    if value is None:
+        return None
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def _plain(value):
+    """Diagnostics value as JSON-ready plain Python."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, int):
+        return value
+    try:
+        return _num(value)
+    except (TypeError, ValueError):
+        return str(value)
+
+
+@dataclass(frozen=True)
+class BenchPoint:
+    """One extracted steady-state point.
+
+    Attributes
+    ----------
+    protocol : str
+        ``"isometric"``, ``"isotonic"`` (quick release) or ``"isovelocity"`` (ramp).
+    role : str
+        ``"active"`` or ``"passive"`` (an unactivated isometric hold, used for passive subtraction).
+    source : str
+        File name the trial was read from.
+    trial : int or str
+        Trial id (the table's ``trial`` value, or ``"stim 2"``/``"protocol 1"``/``"window"``).
+    window_s : tuple of float
+        Start and end [s] of the window the point was taken over.
+    length_m : float
+        Length [m]: the plateau mean (isometric), the mean over the window (isotonic), the chosen length
+        (isovelocity).
+    force_n : float
+        Force [N]: active force (passive subtracted when available) for isometric points; the
+        constant force for isotonic points; the force at the chosen length for ramps.
+    velocity_m_s : float
+        Shortening velocity [m/s], positive shortening; 0 for isometric points.
+    activation : float or None
+        Mean activation over the window, in ``activation_unit`` (e.g. Pa); None without that column.
+    activation_unit : str or None
+    total_force_n : float or None
+        Isometric points: the measured force before passive subtraction [N].
+    passive_force_n : float or None
+        The passive force subtracted [N]; None when none was subtracted.
+    detection : str
+        How the trial and window were found (``"trial column"``, ``"stim channel"``, ``"protocol array"``,
+        ``"explicit window"``) and the window (``"detected"`` or ``"explicit"``).
+    diagnostics : dict
+        Window length, sample count, noise, drift and other checks of the window (JSON-ready).
+    """
+
+    protocol: str
+    role: str
+    source: str
+    trial: object
+    window_s: tuple
+    length_m: float
+    force_n: float
+    velocity_m_s: float
+    activation: float | None = None
+    activation_unit: str | None = None
+    total_force_n: float | None = None
+    passive_force_n: float | None = None
+    detection: str = ""
+    diagnostics: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict; dimensional keys carry their unit (mm, N, mm/s)."""
+        trial = self.trial if isinstance(self.trial, (int, str)) else str(self.trial)
+        return {"protocol": self.protocol, "role": self.role, "source": self.source, "trial": trial,
+                "window_s": [_num(self.window_s[0]), _num(self.window_s[1])],
+                "length_mm": _num(self.length_m * 1e3), "force_n": _num(self.force_n),
+                "velocity_mm_s": _num(self.velocity_m_s * 1e3), "activation": _num(self.activation),
+                "activation_unit": self.activation_unit, "total_force_n": _num(self.total_force_n),
+                "passive_force_n": _num(self.passive_force_n), "detection": self.detection,
+                "diagnostics": _plain(self.diagnostics)}

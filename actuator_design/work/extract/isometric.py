@@ -1,0 +1,186 @@
+"""Isometric trials: plateau force over a detected steady window, with passive-force subtraction.
+
+The steady window is the final run of the active segment over which the smoothed force stays within a
+tolerance band of its final level, ``tol = max(4 sigma, 0.5 % |F|)`` with ``sigma`` the robust
+sensor-noise estimate. It must last at least ``min_window_s`` and its drift (the change of the
+least-squares line over the window) must stay inside the band; otherwise the trial never reached a
+steady state and no point is made. Passive force comes from unactivated holds at the same length
+(interpolated linearly between the nearest passive lengths inside their range) or, for stimulated
+trials, from the unstimulated baseline before the stimulus.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from actuator_design.domain.points import BenchPoint
+from actuator_design.errors import ValidationError
+from actuator_design.work.extract.signals import drift, noise_level, smooth
+
+#: Shortest steady plateau accepted [s].
+MIN_WINDOW_S = 0.2
+#: A hold counts as isometric when its length moves less than this fraction of the length.
+ISOMETRIC_LENGTH_FRACTION = 0.005
+#: Two isometric points share a length within max(this, 0.2 % of the length) [m].
+SAME_LENGTH_M = 2.5e-4
+
+
+def plateau_tolerance(level: float, sigma: float) -> float:
+    """Half-width [N] of the band the force must stay in to count as steady."""
+    return max(4.0 * sigma, 0.005 * abs(level), 1e-12)
+
+
+def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_window_s: float, label: str,
+                  source) -> tuple[int, int, dict]:
+    """Final steady run ``[i0, i1)`` of ``force`` and its diagnostics.
+
+    Raises
+    ------
+    ValidationError
+        The force is steady for less than ``min_window_s``, or it drifts by more than its band.
+    """
+    n = len(force)
+    need = max(int(np.ceil(min_window_s * rate_hz)), 5)
+    if n < need:
+        raise ValidationError(f"trial {label} lasts {n / rate_hz:.3g} s, shorter than the {min_window_s:g} s "
+                              "plateau needed; record a longer hold or give --window T0:T1", source=source)
+    sigma = noise_level(force)
+    fs = smooth(force, rate_hz)
+    level = float(np.median(fs[-need:]))
+    tol = plateau_tolerance(level, sigma)
+    outside = np.flatnonzero(np.abs(fs - level) > tol)
+    i0 = int(outside[-1]) + 1 if outside.size else 0
+    i1 = n
+    steady_s = (i1 - i0) / rate_hz
+    if i1 - i0 < need:
+        raise ValidationError(f"trial {label} never reaches a steady force: it stays within ±{tol:.3g} N of its "
+                              f"final {level:.4g} N for only {steady_s:.3g} s (need {min_window_s:g} s); lengthen "
+                              "the hold or give --window T0:T1", source=source)
+    change = drift(t[i0:i1], force[i0:i1])
+    if abs(change) > tol:
+        raise ValidationError(f"trial {label} never reaches a steady force: it drifts by {change:.3g} N over its "
+                              f"{steady_s:.3g} s plateau (band ±{tol:.3g} N); check for creep or give --window "
+                              "T0:T1", source=source)
+    return i0, i1, {"tolerance_n": tol, "sensor_noise_n": sigma}
+
+
+def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
+    """Noise, drift and length spread of a window."""
+    f = force[i0:i1]
+    out = {"window_duration_s": float(t[i1 - 1] - t[i0]) if i1 - i0 > 1 else 0.0, "n_samples": int(i1 - i0),
+           "force_noise_n": float(np.std(f, ddof=1)) if len(f) > 1 else 0.0,
+           "force_drift_n": drift(t[i0:i1], f),
+           "force_sem_n": float(np.std(f, ddof=1) / np.sqrt(len(f))) if len(f) > 1 else 0.0,
+           "length_spread_mm": float(np.ptp(length[i0:i1]) * 1e3)}
+    if extra:
+        out.update(extra)
+    return out
+
+
+def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
+                      min_window_s: float = MIN_WINDOW_S) -> BenchPoint:
+    """One isometric point from one trial (role decided later by :func:`assign_roles`).
+
+    Parameters
+    ----------
+    data : dict of numpy.ndarray
+        The trial's tidy columns (``time``, ``length``, ``force``, optional ``activation``).
+    trial : Trial
+    rate_hz : float
+    source : str
+    activation_unit : str, optional
+    min_window_s : float
+
+    Returns
+    -------
+    BenchPoint
+        ``force_n`` is the total (measured) force until passive subtraction.
+
+    Raises
+    ------
+    ValidationError
+        A twitch (no plateau), a length that moves, or a trial that never reaches a steady force.
+    """
+    label = str(trial.trial)
+    if trial.is_twitch and not trial.explicit:
+        raise ValidationError(f"trial {label} is a twitch ({trial.action} at {data['time'][trial.active_start - trial.start]:.4g} s): "
+                              "it has no force plateau, so it gives no isometric point; record a tetanus "
+                              "(Stimulus-Tetanus) or give --window T0:T1 over a steady part", source=source)
+    t, force, length = data["time"], data["force"], data["length"]
+    a, b = trial.active_start - trial.start, trial.active_stop - trial.start
+    if trial.explicit:
+        i0, i1, extra = a, b, {"tolerance_n": None, "sensor_noise_n": noise_level(force[a:b])}
+    else:
+        i0, i1, extra = steady_window(t[a:b], force[a:b], rate_hz, min_window_s=min_window_s, label=label,
+                                      source=source)
+        i0, i1 = i0 + a, i1 + a
+    mean_length = float(np.mean(length[i0:i1]))
+    spread = float(np.ptp(smooth(length[i0:i1], rate_hz)))
+    if not trial.explicit and spread > ISOMETRIC_LENGTH_FRACTION * abs(mean_length):
+        raise ValidationError(f"trial {label} is not isometric: length changes by {spread * 1e3:.3g} mm over its "
+                              "plateau; choose --protocol isotonic or isovelocity", source=source)
+    total = float(np.mean(force[i0:i1]))
+    activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
+    diagnostics = window_diagnostics(t, force, length, i0, i1, extra)
+    baseline = None
+    if a >= 5 and trial.detection in ("stim channel", "protocol array"):
+        baseline = float(np.median(force[:a]))
+        diagnostics["baseline_force_n"] = baseline
+    return BenchPoint(protocol="isometric", role="active", source=source, trial=trial.trial,
+                      window_s=(float(t[i0]), float(t[i1 - 1])), length_m=mean_length, force_n=total,
+                      velocity_m_s=0.0, activation=activation, activation_unit=activation_unit,
+                      total_force_n=total, passive_force_n=None,
+                      detection=trial.description,
+                      diagnostics=diagnostics)
+
+
+def assign_roles(points: list[BenchPoint], passive_fraction: float) -> list[BenchPoint]:
+    """Mark points whose activation is at most ``passive_fraction`` of the largest as passive."""
+    levels = [p.activation for p in points if p.activation is not None]
+    if not levels or max(levels) <= 0:
+        return points
+    top = max(levels)
+    return [replace(p, role="passive") if p.activation is not None and p.activation <= passive_fraction * top
+            else p for p in points]
+
+
+def _passive_at(length: float, passive: list[BenchPoint]) -> tuple[float, str] | None:
+    if not passive:
+        return None
+    lengths = np.array([p.length_m for p in passive])
+    forces = np.array([p.total_force_n for p in passive])
+    k = int(np.argmin(np.abs(lengths - length)))
+    if abs(lengths[k] - length) <= max(SAME_LENGTH_M, 0.002 * abs(length)):
+        return float(forces[k]), f"passive trial {passive[k].trial}"
+    order = np.argsort(lengths)
+    if lengths[order[0]] <= length <= lengths[order[-1]]:
+        return float(np.interp(length, lengths[order], forces[order])), "passive trials, interpolated in length"
+    return None
+
+
+def subtract_passive(points: list[BenchPoint]) -> list[BenchPoint]:
+    """Active isometric force = total - passive (passive holds first, else the pre-stimulus baseline).
+
+    Points with no passive information keep their total force, with ``passive_force_n`` None and a
+    diagnostics note; nothing is extrapolated.
+    """
+    passive = [p for p in points if p.role == "passive"]
+    out = []
+    for p in points:
+        if p.role != "active":
+            out.append(p)
+            continue
+        found = _passive_at(p.length_m, passive)
+        if found is None and "baseline_force_n" in p.diagnostics:
+            found = (p.diagnostics["baseline_force_n"], "unstimulated baseline before the stimulus")
+        diagnostics = dict(p.diagnostics)
+        if found is None:
+            diagnostics["passive_subtraction"] = "none: no unactivated data at this length"
+            out.append(replace(p, diagnostics=diagnostics))
+            continue
+        value, origin = found
+        diagnostics["passive_subtraction"] = origin
+        out.append(replace(p, force_n=p.total_force_n - value, passive_force_n=value, diagnostics=diagnostics))
+    return out

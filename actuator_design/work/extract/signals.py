@@ -1,0 +1,56 @@
+"""Signal helpers shared by the protocol extractors: noise level, smoothing, derivative, steady runs."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.signal import savgol_filter
+
+#: Savitzky–Golay window [s] used for smoothing and derivatives (odd sample count enforced).
+SMOOTHING_S = 0.021
+
+
+def noise_level(values: np.ndarray) -> float:
+    """Robust white-noise standard deviation from first differences: ``1.4826 MAD(diff)/sqrt(2)``."""
+    if len(values) < 3:
+        return 0.0
+    d = np.diff(values)
+    return float(1.4826 * np.median(np.abs(d - np.median(d))) / np.sqrt(2.0))
+
+
+def savgol_window(n: int, rate_hz: float, span_s: float = SMOOTHING_S) -> int:
+    """Odd Savitzky–Golay window length for ``span_s`` at ``rate_hz``, at least 5 and at most ``n``."""
+    w = max(5, int(round(span_s * rate_hz)) | 1)
+    if w > n:
+        w = n if n % 2 else n - 1
+    return w
+
+
+def smooth(values: np.ndarray, rate_hz: float, span_s: float = SMOOTHING_S) -> np.ndarray:
+    """Savitzky–Golay smoothing (cubic) of a uniformly sampled signal."""
+    w = savgol_window(len(values), rate_hz, span_s)
+    if w < 5:
+        return np.asarray(values, dtype=float)
+    return savgol_filter(values, w, 3)
+
+
+def derivative(values: np.ndarray, rate_hz: float, span_s: float = SMOOTHING_S) -> np.ndarray:
+    """Savitzky–Golay first derivative [unit/s] (cubic fit over ``span_s``)."""
+    w = savgol_window(len(values), rate_hz, span_s)
+    if w < 5:
+        return np.gradient(values) * rate_hz
+    return savgol_filter(values, w, 3, deriv=1, delta=1.0 / rate_hz)
+
+
+def runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Contiguous runs of True as half-open index ranges ``[start, stop)``."""
+    m = np.concatenate(([False], np.asarray(mask, dtype=bool), [False]))
+    edges = np.flatnonzero(np.diff(m.astype(np.int8)))
+    return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2])]
+
+
+def drift(t: np.ndarray, values: np.ndarray) -> float:
+    """Change of the least-squares line through ``values`` over the span of ``t`` [unit]."""
+    if len(t) < 2 or t[-1] == t[0]:
+        return 0.0
+    slope = np.polyfit(t - t[0], values, 1)[0]
+    return float(slope * (t[-1] - t[0]))

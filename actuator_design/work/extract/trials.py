@@ -1,0 +1,224 @@
+"""Find the trials of a tidy bench table: explicit windows, ``trial`` ids, the Aurora protocol array, or
+the stim channel, in that order of precedence.
+
+A :class:`Trial` is a contiguous slice of the table plus the *active segment* inside it: the interval
+over which the muscle is driven (the whole trial for ``trial`` ids and explicit windows; the stimulus
+interval for stim- or protocol-found trials). Extractors look for their steady window inside the active
+segment; the samples before it (when there are any) are the trial's unactivated baseline.
+
+Aurora protocol array (DESIGN.md §3): each step's ``wait_s`` is waited *before* the step, so a step
+starts at the sum of the waits up to and including its own. Stimulus parameters are read as
+``offset [s], pulse width [ms], frequency [Hz], duration [s]`` (``Stimulus-Twitch``: offset and pulse
+width only, as in ``Stimulus-Twitch .1,.2`` whose pulse the sample file shows at 0.1 s).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from actuator_design.errors import ValidationError
+from actuator_design.work.extract.signals import runs
+
+#: Pulses of the stim channel closer than this [s] belong to one stimulus train (a tetanus).
+STIM_MERGE_GAP_S = 0.1
+_STIMULUS_ACTIONS = ("stimulus-tetanus", "stimulus-train", "stimulus-twitch")
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial: rows ``[start, stop)`` of the table and the active segment ``[active_start, active_stop)``.
+
+    Attributes
+    ----------
+    trial : int or str
+        Trial id shown to the user.
+    start, stop : int
+        Row range of the trial in the table.
+    active_start, active_stop : int
+        Row range over which the muscle is driven (inside ``[start, stop)``).
+    detection : str
+        ``"trial column"``, ``"protocol array"``, ``"stim channel"`` or ``"explicit window"``.
+    action : str or None
+        Protocol action (``"Stimulus-Tetanus"``) when found from the protocol array.
+    explicit : bool
+        True when the window was given by the user: it is used as is, without steady-state detection.
+    """
+
+    trial: object
+    start: int
+    stop: int
+    active_start: int
+    active_stop: int
+    detection: str
+    action: str | None = None
+    explicit: bool = False
+
+    @property
+    def description(self) -> str:
+        """How the trial and its window were found, for the point's ``detection`` field."""
+        return "explicit window" if self.explicit else f"{self.detection}; steady window detected"
+
+    @property
+    def is_twitch(self) -> bool:
+        return bool(self.action) and self.action.lower() == "stimulus-twitch"
+
+
+def parse_window(text: str) -> tuple[float, float]:
+    """``"T0:T1"`` (seconds) -> ``(t0, t1)``.
+
+    Raises
+    ------
+    ValidationError
+        Not two numbers separated by ``:``, or ``t1 <= t0``.
+    """
+    parts = str(text).split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        t0, t1 = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise ValidationError(f"window '{text}' is not T0:T1 in seconds; write e.g. --window 1.2:1.8") from None
+    if not (np.isfinite(t0) and np.isfinite(t1) and t1 > t0):
+        raise ValidationError(f"window '{text}' is empty or not finite; give T0 < T1 in seconds")
+    return t0, t1
+
+
+def _stimulus_steps(protocol) -> list[tuple[float, float, str]]:
+    """(onset [s], end [s], action) of each stimulus step of an Aurora protocol array."""
+    steps, clock = [], 0.0
+    for step in protocol or ():
+        wait = step.get("wait_s")
+        clock += float(wait) if wait is not None and np.isfinite(wait) else 0.0
+        action = str(step.get("action") or "")
+        if action.lower() not in _STIMULUS_ACTIONS:
+            continue
+        values = list(step.get("parameter_values") or [])
+        offset = values[0] if values else 0.0
+        if action.lower() == "stimulus-twitch":
+            width = (values[1] if len(values) > 1 else 1.0) * 1e-3
+            steps.append((clock + offset, clock + offset + width, action))
+        else:
+            duration = values[3] if len(values) > 3 else None
+            if duration is None or not duration > 0:
+                continue
+            steps.append((clock + offset, clock + offset + duration, action))
+    return steps
+
+
+def _index(time: np.ndarray, t: float) -> int:
+    return int(np.searchsorted(time, t, side="left"))
+
+
+def _window_rows(time, t0, t1, offset, label, source) -> tuple[int, int]:
+    t_min, t_max = float(time[0]), float(time[-1])
+    if t0 < t_min or t1 > t_max:
+        raise ValidationError(f"window {t0:g}:{t1:g} s lies outside the data{label} ({t_min:g} to {t_max:g} s); "
+                              "give a window inside the recording", source=source)
+    i0, i1 = _index(time, t0), int(np.searchsorted(time, t1, side="right"))
+    if i1 - i0 < 3:
+        raise ValidationError(f"window {t0:g}:{t1:g} s holds {i1 - i0} samples{label}; give a longer window",
+                              source=source)
+    return offset + i0, offset + i1
+
+
+def _from_windows(time, windows, trial_ids, source) -> list[Trial]:
+    """Windows in absolute table time; when time restarts in each trial, in every trial's own time."""
+    trials = []
+    if trial_ids is not None and np.any(np.diff(time) <= 0):
+        change = np.flatnonzero(np.diff(trial_ids) != 0) + 1
+        for a, b in zip(np.concatenate(([0], change)), np.concatenate((change, [len(trial_ids)]))):
+            tid = int(trial_ids[a])
+            for t0, t1 in windows:
+                i0, i1 = _window_rows(time[a:b], t0, t1, int(a), f" of trial {tid}", source)
+                trials.append(Trial(tid if len(windows) == 1 else f"{tid} window {t0:g}:{t1:g}", i0, i1, i0, i1,
+                                    "explicit window", explicit=True))
+        return trials
+    for k, (t0, t1) in enumerate(windows, start=1):
+        i0, i1 = _window_rows(time, t0, t1, 0, "", source)
+        label = f"window {k}"
+        if trial_ids is not None:
+            ids = np.unique(trial_ids[i0:i1])
+            if len(ids) > 1:
+                raise ValidationError(f"window {t0:g}:{t1:g} s spans trials {', '.join(map(str, ids))}; give "
+                                      "a window inside one trial", source=source)
+            label = int(ids[0])
+        trials.append(Trial(label, i0, i1, i0, i1, "explicit window", explicit=True))
+    return trials
+
+
+def _from_stim(time, stim) -> list[Trial]:
+    high = stim > 0.5 * float(np.max(stim))
+    pulses = runs(high)
+    merged: list[list[int]] = []
+    for a, b in pulses:
+        if merged and time[a] - time[merged[-1][1] - 1] <= STIM_MERGE_GAP_S:
+            merged[-1][1] = b
+        else:
+            merged.append([a, b])
+    bounds = [0] + [(merged[k][1] + merged[k + 1][0]) // 2 for k in range(len(merged) - 1)] + [len(time)]
+    return [Trial(f"stim {k + 1}", bounds[k], bounds[k + 1], a, b, "stim channel")
+            for k, (a, b) in enumerate(merged)]
+
+
+def find_trials(table, *, windows=None, source=None) -> list[Trial]:
+    """Trials of a tidy table.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Tidy bench table (``time`` required; ``trial``, ``stim`` and protocol metadata optional).
+    windows : sequence of (float, float) or str, optional
+        Explicit windows [s] (or ``"T0:T1"`` strings); they override detection. Times of the table's
+        ``time`` column; when time restarts in each trial, every window applies within every trial.
+    source : str, optional
+        File named in messages.
+
+    Returns
+    -------
+    list of Trial
+
+    Raises
+    ------
+    ValidationError
+        No time column; a window outside the data or spanning two trials; nothing to find trials
+        from (no trial ids, no stimulus in the protocol, no stim channel, no window).
+    """
+    if "time" not in table:
+        raise ValidationError("the table has no time column; trials and windows need time (give a sample "
+                              "rate in a rig profile)", source=source)
+    time = table["time"].to_numpy(dtype=float)
+    trial_ids = table["trial"].to_numpy() if "trial" in table else None
+    if windows:
+        parsed = [parse_window(w) if isinstance(w, str) else (float(w[0]), float(w[1])) for w in windows]
+        if trial_ids is None and np.any(np.diff(time) <= 0):  # pragma: no cover - read_bench refuses it
+            raise ValidationError("time is not increasing; windows cannot be placed", source=source)
+        return _from_windows(time, parsed, trial_ids, source)
+    if trial_ids is not None:
+        trials = []
+        change = np.flatnonzero(np.diff(trial_ids) != 0) + 1
+        for a, b in zip(np.concatenate(([0], change)), np.concatenate((change, [len(trial_ids)]))):
+            trials.append(Trial(int(trial_ids[a]), int(a), int(b), int(a), int(b), "trial column"))
+        return trials
+    meta = table.attrs.get("actuator_design") or {}
+    steps = _stimulus_steps(meta.get("protocol"))
+    if steps:
+        trials = []
+        onsets = [_index(time, s[0]) for s in steps]
+        bounds = [0] + [(_index(time, steps[k][1]) + onsets[k + 1]) // 2 for k in range(len(steps) - 1)] \
+            + [len(time)]
+        for k, (t_on, t_off, action) in enumerate(steps):
+            a = _index(time, t_on)
+            b = max(int(np.searchsorted(time, t_off, side="right")), a + 1)
+            if a >= len(time):
+                raise ValidationError(f"protocol step {k + 1} ({action} at {t_on:g} s) starts after the data end "
+                                      f"({time[-1]:g} s); the recording is truncated", source=source)
+            trials.append(Trial(f"protocol {k + 1}", bounds[k], bounds[k + 1], a, min(b, len(time)),
+                                "protocol array", action=action))
+        return trials
+    if "stim" in table and float(np.max(table["stim"].to_numpy())) > 0:
+        return _from_stim(time, table["stim"].to_numpy(dtype=float))
+    raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step and "
+                          "there is no stim channel (or it never fires); map the stim channel with --map "
+                          "stim=<channel> or give --window T0:T1", source=source)

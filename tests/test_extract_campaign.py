@@ -1,0 +1,224 @@
+"""The bundled campaign (data/bench): extraction recovers the generator's true steady-state points, and
+files -> points -> fit recovers its force-length and force-velocity behaviour."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from actuator_design.resources import data_file
+from actuator_design.work.extract import points_from_rigs
+from actuator_design.work.fitting import fit_force_length, fit_force_velocity
+
+VARIANTS = ("bare", "damped")
+#: Stated tolerances. Isometric: noise 0.25 N over ~1000 samples, the load-cell offset cancels in the
+#: passive subtraction. Passive holds keep the +1.5 N offset. Isotonic: the 0.1 kg lever's inertia makes
+#: the force differ from the load by m*a while a bare muscle speeds up as it shortens (its flow demand
+#: G(L) v falls with G; up to ~4 % of velocity at the lightest loads); the damped muscle's velocity
+#: settles within 1 %. The force equals load + offset within LOAD_TOL_N; the bare muscle's lightest
+#: release is taken 6 ms after the release, its force still 3.4 N (0.9 % F0) above the load as the
+#: release transient settles. A fast bare release may settle to a constant force late, up to 35 mm
+#: below the release length.
+ISOMETRIC_FORCE_TOL_N = 0.3
+LENGTH_TOL_M = 1e-4
+VELOCITY_REL_TOL = {"bare": 0.05, "damped": 0.01}
+LOAD_TOL_N = {"bare": 4.0, "damped": 2.0}
+RELEASE_SHORTENING_M = {"bare": 0.035, "damped": 0.01}
+FV_CURVE_TOL = {"bare": 0.015, "damped": 0.01}
+
+
+@pytest.fixture(scope="module")
+def truth():
+    return json.loads(data_file("bench", "truth.json").read_text(encoding="utf-8"))
+
+
+@pytest.fixture(scope="module")
+def campaign(truth):
+    out = {}
+    for variant in VARIANTS:
+        files = truth["variants"][variant]["files"]
+        paths = [str(data_file("bench", files["isometric"])), str(data_file("bench", files["quick_release"]))]
+        out[variant] = points_from_rigs(paths)
+    return out
+
+
+def test_campaign_files_say_they_are_synthetic(truth):
+    from actuator_design.work.rigs import inspect_rig
+
+    assert truth["synthetic"] is True
+    for variant in VARIANTS:
+        for name in truth["variants"][variant]["files"].values():
+            header = inspect_rig(str(data_file("bench", name)))["header"]
+            text = json.dumps(header)
+            assert "Synthetic" in text or "synthetic" in text.lower()
+            assert "rest_braid_angle_deg" in text and "friction_per_pa" in text
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_isometric_points_recover_the_true_forces(campaign, truth, variant):
+    rows = {r["trial"]: r for r in truth["variants"][variant]["isometric"]}
+    offset = truth["recording"]["force_offset_n"]
+    iso = [p for p in campaign[variant] if p.protocol == "isometric"]
+    assert len(iso) == len(rows)
+    for p in iso:
+        row = rows[p.trial]
+        assert (p.role == "passive") == row["passive"]
+        assert p.length_m == pytest.approx(row["length_m"], abs=LENGTH_TOL_M)
+        if p.role == "active":
+            assert p.force_n == pytest.approx(row["active_force_n"], abs=ISOMETRIC_FORCE_TOL_N)
+            assert p.diagnostics["passive_subtraction"].startswith("passive trial")
+            assert p.activation == pytest.approx(row["pressure_pa"] + truth["recording"]["pressure_offset_pa"],
+                                                 rel=0.01)
+        else:
+            assert p.force_n == pytest.approx(row["passive_force_n"] + offset, abs=ISOMETRIC_FORCE_TOL_N)
+        assert abs(p.diagnostics["force_drift_n"]) < p.diagnostics["tolerance_n"]
+        assert p.diagnostics["window_duration_s"] >= 0.2
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_isotonic_points_recover_the_true_velocities(campaign, truth, variant):
+    rows = {r["trial"]: r for r in truth["variants"][variant]["quick_release"]}
+    offset = truth["recording"]["force_offset_n"]
+    iso = [p for p in campaign[variant] if p.protocol == "isotonic"]
+    assert len(iso) == len(rows)
+    for p in iso:
+        row = rows[p.trial]
+        table = row["steady_velocity_table"]
+        v_true = float(np.interp(p.length_m, table["length_m"], table["velocity_m_s"]))
+        assert p.velocity_m_s == pytest.approx(v_true, rel=VELOCITY_REL_TOL[variant])
+        assert p.force_n == pytest.approx(row["load_n"] + offset, abs=LOAD_TOL_N[variant])
+        assert row["release_length_m"] - RELEASE_SHORTENING_M[variant] < p.length_m < row["release_length_m"]
+        assert p.window_s[0] > p.diagnostics["release_s"]
+
+
+def _tondu_lopez_eq1(muscle, lo):
+    """Eq (1) constants of Tondu–Lopez normalized at Lo, in closed form (the law is quadratic in L)."""
+    alpha = math.radians(muscle["rest_braid_angle_deg"])
+    a, b, k = 3 / math.tan(alpha) ** 2, 1 / math.sin(alpha) ** 2, muscle["correction_k"]
+    s = k * lo / muscle["rest_length_m"]          # (1 - k eps) = (1 - k) + s l
+    c = 1 - k
+    f_lo = a * (c + s) ** 2 - b
+    return a * s * s / f_lo, 2 * a * s * c / f_lo, (a * c * c - b) / f_lo
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_chain_recovers_the_force_length_law(campaign, truth, variant):
+    norm = truth["variants"][variant]["normalization"]
+    top = [p for p in campaign[variant] if p.protocol == "isometric" and p.role == "active"
+           and p.activation > 0.9 * norm["pressure_pa"]]
+    length = np.array([p.length_m for p in top])
+    force = np.array([p.force_n for p in top])
+    lo, f_lo = float(length[np.argmax(force)]), float(force.max())
+    assert lo == pytest.approx(norm["lo_m"], abs=LENGTH_TOL_M)
+    assert f_lo == pytest.approx(norm["f_lo_n"], abs=ISOMETRIC_FORCE_TOL_N)
+    fit = fit_force_length(length, force, lo=lo, f_lo=f_lo)
+    k_true = _tondu_lopez_eq1(truth["muscle"], norm["lo_m"])
+    assert (fit.k1, fit.k2, fit.k3) == pytest.approx(k_true, abs=0.03)
+    l = np.linspace(0.8, 1.0, 11)
+    f_fit = fit.k1 * l ** 2 + fit.k2 * l + fit.k3
+    f_true = k_true[0] * l ** 2 + k_true[1] * l + k_true[2]
+    assert np.max(np.abs(f_fit - f_true)) < 0.003
+    assert fit.k1 > 0  # convex: a McKibben's force rises with length, unlike muscle (k1 < 0)
+
+
+def _hill(h, v):
+    return (h.f0_n + h.a_n) * h.b_m_s / (np.asarray(v) + h.b_m_s) - h.a_n
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_chain_recovers_the_force_velocity_behaviour(campaign, truth, variant):
+    """Hill's law fitted to the extracted points equals the fit to the generator's true points (the true
+    quasi-steady velocity at each point's length, the load plus the load-cell offset) within 1 % F0 over
+    the tested velocities (1.5 % for the bare muscle, whose lightest-load velocity carries the inertia
+    error of VELOCITY_REL_TOL). Neither variant is hyperbolic, so the law itself fits both only roughly."""
+    release = [p for p in campaign[variant] if p.protocol == "isotonic"]
+    rows = truth["variants"][variant]["quick_release"]
+    offset = truth["recording"]["force_offset_n"]
+    f0 = float(np.mean([p.diagnostics["isometric_force_n"] for p in release]))
+    assert f0 == pytest.approx(truth["variants"][variant]["quick_release_isometric_force_n"] + offset, abs=0.3)
+    v_true = [float(np.interp(p.length_m, r["steady_velocity_table"]["length_m"],
+                              r["steady_velocity_table"]["velocity_m_s"])) for p, r in zip(release, rows)]
+    measured = fit_force_velocity([p.velocity_m_s for p in release], [p.force_n for p in release], f0=f0).refined
+    true = fit_force_velocity(v_true, [r["load_n"] + offset for r in rows], f0=f0).refined
+    grid = np.linspace(min(v_true), max(v_true), 25)
+    assert np.max(np.abs(_hill(measured, grid) - _hill(true, grid))) < FV_CURVE_TOL[variant] * f0
+
+
+def test_damper_makes_force_fall_with_velocity(campaign):
+    """At the damped muscle's speeds the bare muscle keeps most of its force; the damped one does not."""
+    fits = {}
+    for variant in VARIANTS:
+        release = [p for p in campaign[variant] if p.protocol == "isotonic"]
+        f0 = float(np.mean([p.diagnostics["isometric_force_n"] for p in release]))
+        fits[variant] = fit_force_velocity([p.velocity_m_s for p in release], [p.force_n for p in release],
+                                           f0=f0).refined
+    v = 0.8 * fits["damped"].v0_m_s
+    force = {k: _hill(h, v) for k, h in fits.items()}
+    assert force["damped"] / fits["damped"].f0_n < 0.3 < 0.6 < force["bare"] / fits["bare"].f0_n
+    assert fits["bare"].v0_m_s > 3 * fits["damped"].v0_m_s
+
+
+@pytest.fixture(scope="module")
+def assessed():
+    from actuator_design.work.demo import demo_campaigns
+    from actuator_design.work.pipeline import PipelineOptions, assess
+
+    out = {}
+    for c in demo_campaigns():
+        variant = c.name.rsplit("-", 1)[-1]
+        out[variant] = assess(c.paths, PipelineOptions(lo_m=c.lo_m, name=c.label, display_names=c.display_names))
+    return out
+
+
+def _excursion(assessment):
+    return next(c for c in assessment.score.criteria if c.name == "force_velocity.band.excursion")
+
+
+def _true_samples(truth, variant, campaign):
+    """The generator's true quasi-steady points at the measured lengths, normalized as the chain does
+    (F/F0 with the true hold force + offset; VLo on the line through the two fastest, to F = 0)."""
+    offset = truth["recording"]["force_offset_n"]
+    release = sorted((p for p in campaign[variant] if p.protocol == "isotonic"), key=lambda p: p.trial)
+    rows = sorted(truth["variants"][variant]["quick_release"], key=lambda r: r["trial"])
+    v = np.array([np.interp(p.length_m, r["steady_velocity_table"]["length_m"],
+                            r["steady_velocity_table"]["velocity_m_s"]) for p, r in zip(release, rows)])
+    force = np.array([r["load_n"] + offset for r in rows])
+    f0 = truth["variants"][variant]["quick_release_isometric_force_n"] + offset
+    order = np.argsort(v)
+    v, force = v[order], force[order]
+    v_lo = v[-1] + force[-1] * (v[-1] - v[-2]) / (force[-2] - force[-1])
+    return np.r_[0.0, v / v_lo], np.r_[1.0, force / f0]
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_chain_scores_the_measured_force_velocity_curve(assessed, campaign, truth, variant):
+    """Both variants are judged on their measured samples, which match the generator's true points
+    (normalized the same way) within 0.02 F0 at the same V/VLo (0.03 V/VLo)."""
+    a = assessed[variant]
+    samples = a.candidate.force_velocity_samples
+    assert samples is not None and samples.x[0] == 0.0 and samples.f[0] == 1.0
+    assert samples.x.size == 1 + len(truth["campaign"]["loads_n"])
+    x_true, f_true = _true_samples(truth, variant, campaign)
+    assert np.max(np.abs(samples.x - x_true)) < 0.03
+    assert np.max(np.abs(samples.f - f_true)) < 0.02
+    assert _excursion(a).passed is not None          # assessed for both, whatever the fit did
+    fv_points = a.points_of("force_velocity")
+    assert fv_points and fv_points[0].x == tuple(samples.x)
+
+
+def test_damper_does_not_bring_the_force_velocity_curve_into_the_band(assessed):
+    """What the physics of the campaign gives (not Klute's qualitative claim): with VLo each variant's
+    own unloaded velocity, the bare muscle's curve (Coulomb step, then nearly straight: a linear supply
+    resistance) lies closer to the convex Hill band than the damped one, whose c_q v|v| force makes it
+    concave (its samples lie above the chord from (0, 1) to the fastest sample). Both fail the band."""
+    exc = {k: _excursion(a) for k, a in assessed.items()}
+    assert exc["bare"].passed is False and exc["damped"].passed is False
+    assert exc["damped"].value > exc["bare"].value + 0.15
+    s = assessed["damped"].candidate.force_velocity_samples
+    chord = 1.0 + (s.f[-1] - 1.0) * s.x / s.x[-1]
+    assert np.all(s.f[1:-1] > chord[1:-1])
+    hill = assessed["damped"].candidate.force_velocity
+    assert hill is None or hill.a_rel > 1e3    # Hill's law fails or runs off (a' -> inf): not hyperbolic
