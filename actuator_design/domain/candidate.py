@@ -9,6 +9,11 @@ A :class:`Candidate` has up to two parts, each either *parametric* or *sampled*:
   with shortening positive (``v = V/VLo``); samples with ``v < 0`` form its eccentric branch.
 
 A part the candidate lacks is ``None`` and is reported "not assessed" by the comparator.
+
+A bench candidate may carry both: its fitted Hill constants as ``force_velocity`` (checked against
+the eq 3d/3e bounds) and its *measured* force-velocity points as ``force_velocity_samples`` (a
+sampled curve on which the band, sanity and eccentric criteria are judged), so an actuator whose
+force-velocity curve is not hyperbolic is judged on what it does, not on what the fit makes of it.
 """
 
 from __future__ import annotations
@@ -185,6 +190,10 @@ class Candidate:
         Files the candidate was read from.
     scales : Mapping[str, float]
         Dimensional scales stated by the source (``lo_mm``, ``f0_n``, ``v0_mm_s``), for reports.
+    force_velocity_samples : SampledCurve or None
+        Measured force-velocity samples ``(v, f)``; when present the comparator judges the
+        force-velocity band, sanity and eccentric criteria on them (and the eq 3d/3e bounds on
+        ``force_velocity`` if that is parametric).
     """
 
     name: str
@@ -192,9 +201,10 @@ class Candidate:
     force_velocity: ForceVelocityPart | None = None
     sources: tuple[str, ...] = ()
     scales: Mapping[str, float] = field(default_factory=dict)
+    force_velocity_samples: SampledCurve | None = None
 
     def __post_init__(self):
-        if self.force_length is None and self.force_velocity is None:
+        if self.force_length is None and self.force_velocity is None and self.force_velocity_samples is None:
             where = self.sources[0] if self.sources else None
             raise ValidationError("the candidate has neither a force-length nor a force-velocity part; "
                                   "give k1, k2, k3 and/or a_rel, b_rel, or l,f / v,f samples",
@@ -203,6 +213,9 @@ class Candidate:
             raise ValueError("force_length samples must have kind 'force_length'")
         if isinstance(self.force_velocity, SampledCurve) and self.force_velocity.kind != FORCE_VELOCITY:
             raise ValueError("force_velocity samples must have kind 'force_velocity'")
+        samples = self.force_velocity_samples
+        if samples is not None and (not isinstance(samples, SampledCurve) or samples.kind != FORCE_VELOCITY):
+            raise ValueError("force_velocity_samples must be a SampledCurve of kind 'force_velocity'")
         object.__setattr__(self, "scales", dict(self.scales))
 
     @property
@@ -215,9 +228,14 @@ class Candidate:
             out.update(a_rel=self.force_velocity.a_rel, b_rel=self.force_velocity.b_rel)
         return out
 
+    @property
+    def force_velocity_curve(self) -> ForceVelocityPart | None:
+        """The force-velocity curve the band criteria judge: the measured samples, else the part."""
+        return self.force_velocity_samples if self.force_velocity_samples is not None else self.force_velocity
+
     def combined(self, other: "Candidate", name: str | None = None) -> "Candidate":
         """Join two candidates' parts; a part given by both is an error."""
-        for part in (FORCE_LENGTH, FORCE_VELOCITY):
+        for part in (FORCE_LENGTH, FORCE_VELOCITY, "force_velocity_samples"):
             if getattr(self, part) is not None and getattr(other, part) is not None:
                 raise ValidationError(f"both {self.name!r} and {other.name!r} give a {part.replace('_', '-')} "
                                       "part; combine files that give different parts",
@@ -226,13 +244,17 @@ class Candidate:
                          force_length=self.force_length or other.force_length,
                          force_velocity=self.force_velocity or other.force_velocity,
                          sources=self.sources + other.sources,
-                         scales={**self.scales, **other.scales})
+                         scales={**self.scales, **other.scales},
+                         force_velocity_samples=self.force_velocity_samples or other.force_velocity_samples)
 
     def to_dict(self) -> dict:
-        """JSON-ready dict; missing parts are None."""
-        return {"name": self.name, "sources": list(self.sources), "scales": dict(self.scales),
-                "force_length": self.force_length.to_dict() if self.force_length else None,
-                "force_velocity": self.force_velocity.to_dict() if self.force_velocity else None}
+        """JSON-ready dict; missing parts are None (``force_velocity_samples`` only when present)."""
+        out = {"name": self.name, "sources": list(self.sources), "scales": dict(self.scales),
+               "force_length": self.force_length.to_dict() if self.force_length else None,
+               "force_velocity": self.force_velocity.to_dict() if self.force_velocity else None}
+        if self.force_velocity_samples is not None:
+            out["force_velocity_samples"] = self.force_velocity_samples.to_dict()
+        return out
 
 
 __all__ = ["Candidate", "ForceLengthParameters", "ForceVelocityParameters", "SampledCurve",

@@ -9,6 +9,10 @@ Which criteria apply
   ``incomplete``, never ``pass``.
 - Parameter bounds apply to parametric parts. A sampled curve has no eq (1)/(2) constants; it is
   judged by the band and sanity criteria (fit it with ``actuator-design fit`` to check eq 3 too).
+- A candidate with measured force-velocity samples (``Candidate.force_velocity_samples``, bench
+  data) has its force-velocity band, sanity and eccentric criteria judged on those samples, and
+  its fitted Hill constants, if any, on eq (3d)-(3e); when Hill's law could not be fitted, the
+  parameter criteria are *not assessed* (the bounds cannot be checked), not left out.
 
 Criteria, in this order: ``force_length.parameter.k1|k2|k3``, ``force_length.band.excursion``
 (``.coverage`` for samples), ``force_length.sanity.non_negative``, ``force_length.sanity.peak``,
@@ -79,21 +83,38 @@ def _force_velocity(candidate: Candidate, envelope, settings: CompareSettings, n
     names = parameter_names(envelope, FORCE_VELOCITY)
     band = envelope.force_velocity_band
     part = candidate.force_velocity
+    judged = candidate.force_velocity_curve
     extra = (("band.excursion",) if band else ()) + ("sanity.non_negative", "sanity.decreasing")
-    if part is None:
+    if judged is None:
         return _missing(FORCE_VELOCITY, envelope, names, extra)
     out = []
     if isinstance(part, ForceVelocityParameters):
         out += [parameter_criterion(p, getattr(part, p), envelope, settings.precision) for p in names]
+    elif part is None:
+        out += [not_assessed_parameter(p, envelope, "Hill's law (eq 2) was not fitted to the measured samples")
+                for p in names]
     elif names:
         notes.append("force-velocity: eq (3d)-(3e) bounds apply to Hill constants, not to sampled "
                      "curves; fit the samples (actuator-design fit) to check them")
-    curve = force_velocity_on_range(part, envelope.velocity_abs_max, band.x if band else None)
+    if candidate.force_velocity_samples is not None:
+        notes.append("force-velocity: band, sanity and eccentric criteria judged on the measured samples"
+                     + (", eq (3d)-(3e) on the fitted Hill constants" if isinstance(part, ForceVelocityParameters)
+                        else ""))
+    curve = force_velocity_on_range(judged, envelope.velocity_abs_max, band.x if band else None)
     if band:
         out += band_criteria(FORCE_VELOCITY, curve, band, settings.tolerance, settings.min_coverage)
     out.append(sanity.non_negative(FORCE_VELOCITY, curve, settings.tolerance))
     out.append(sanity.decreasing(curve, settings.tolerance))
     return out
+
+
+def _eccentric_part(candidate: Candidate):
+    """The part the eccentric criteria judge: measured samples when they reach ``v < 0``, else the
+    force-velocity part (whose stated asymptote, if any, applies), else the samples."""
+    samples, part = candidate.force_velocity_samples, candidate.force_velocity
+    if samples is not None and ((samples.x < 0).sum() >= 2 or part is None):
+        return samples
+    return part
 
 
 def score_candidate(candidate: Candidate, envelope, settings: CompareSettings | None = None) -> Score:
@@ -119,7 +140,7 @@ def score_candidate(candidate: Candidate, envelope, settings: CompareSettings | 
         criteria += _force_length(candidate, envelope, settings, notes)
     if covers_force_velocity(envelope):
         criteria += _force_velocity(candidate, envelope, settings, notes)
-        criteria += eccentric_criteria(candidate.force_velocity, settings.eccentric_bounds(envelope),
+        criteria += eccentric_criteria(_eccentric_part(candidate), settings.eccentric_bounds(envelope),
                                        settings.tolerance)
     return Score(candidate=candidate.name, envelope=envelope.name, criteria=tuple(criteria),
                  settings=settings.to_dict(), notes=tuple(notes), sources=candidate.sources)
