@@ -1,0 +1,239 @@
+"""``actuator-design design``: predict a McKibben muscle's curves from its construction, and search
+a design space for the design that best meets the muscle envelope."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from actuator_design.cli.common import JsonOption, LiteratureOption, command_group, console, database, emit_json, fmt
+
+app = command_group("Design mode: predict an artificial muscle's curves from its construction "
+                    "(DESIGN.toml) and search designs that meet the envelope (SPACE.toml).")
+
+_STYLE = {"pass": "green", "fail": "bold red", "not assessed": "yellow", "incomplete": "bold yellow"}
+EnvelopeOption = typer.Option("klute2002", "--envelope", metavar="NAME",
+                              help="klute2002 (published eq 3, default) or all-rows.")
+
+
+def _bound(bound) -> str:
+    if bound is None:
+        return "—"
+    if isinstance(bound, (tuple, list)):
+        return f"[{fmt(float(bound[0]))}, {fmt(float(bound[1]))}]"
+    return fmt(float(bound))
+
+
+def _criteria_table(score, title: str):
+    from rich.table import Table
+
+    grid = Table(title=title, title_justify="left")
+    for col in ("criterion", "result", "value", "bound", "margin", "where"):
+        grid.add_column(col, no_wrap=col in ("criterion", "result"))
+    for c in score.criteria:
+        style = _STYLE[c.status]
+        margin = "—" if c.margin is None else f"{fmt(float(c.margin), 3)} {c.unit}".strip()
+        grid.add_row(c.name, f"[{style}]{c.status}[/{style}]", fmt(c.value), _bound(c.bound), margin,
+                     c.where or "—")
+    return grid
+
+
+def _print_prediction(out, p) -> None:
+    from rich.table import Table
+
+    from actuator_design.work.design.predict import part_quality
+
+    d, derived = p.design, p.design.derived()
+    out.print(f"[bold]{d.name}[/bold]" + (f": {d.description}" if d.description else "")
+              + (f"  ({p.source})" if p.source else ""))
+    geo = Table(title="Construction and prediction at maximal activation", title_justify="left")
+    geo.add_column("quantity")
+    geo.add_column("value", justify="right")
+    rows = [("rest length L0 = Lo", f"{d.muscle.rest_length_mm:g} mm"),
+            ("rest diameter D", f"{derived['diameter_mm']:.4g} mm"),
+            ("braid angle alpha0", f"{derived['braid_angle_deg']:.4g}°"),
+            ("thread length B / turns N", f"{derived['thread_length_mm']:.4g} mm / {derived['turns']:.4g}"),
+            ("Tondu–Lopez k", f"{d.muscle.correction_factor:g}"),
+            ("max pressure (threshold)", f"{d.drive.max_pressure_kpa:g} kPa ({d.muscle.threshold_pressure_kpa:g})"),
+            ("damper", d.damper.type + (f", c = {derived['linear_damping_n_s_per_m']:.4g} N s/m"
+                                        if d.damper.type == "linear" else
+                                        f", c_q = {derived['orifice_damping_n_s2_per_m2']:.4g} N s²/m²"
+                                        if d.damper.type == "orifice" else "")),
+            ("friction", f"{d.friction.coefficient:g} FLo"),
+            ("FLo = F(L0, Pmax)", f"{p.f_lo_n:.4g} N"),
+            ("VLo", f"{p.v_lo_m_s * 1e3:.4g} mm/s (limited by the {p.velocity_limit})"),
+            ("free contraction / stroke", f"{p.contraction:.3f} / {p.stroke_m * 1e3:.4g} mm"),
+            ("mass", f"{p.mass_kg * 1e3:.4g} g")]
+    for name, value in rows:
+        geo.add_row(name, value)
+    out.print(geo)
+    params = Table(title="Eq (1)/(2) constants fitted to the predicted curves", title_justify="left")
+    for col in ("k1", "k2", "k3", "a_rel", "b_rel", "eccentric", "Hill force RMS"):
+        params.add_column(col, justify="right")
+    pr = p.parameters
+    params.add_row(*(fmt(pr[k]) for k in ("k1", "k2", "k3", "a_rel", "b_rel", "eccentric_asymptote")),
+                   f"{p.hill.force_rms:.3g} FLo")
+    out.print(params)
+    out.print(_criteria_table(p.score, "Predicted curves against the envelope"))
+    out.print(_criteria_table(p.parameter_score, "Fitted constants against the envelope (what `design search` ranks)"))
+    for label, score in (("curves", p.score), ("fitted constants", p.parameter_score)):
+        parts = ", ".join(f"{k} {v:.1f}" for k, v in part_quality(score).items() if v is not None)
+        style = _STYLE[score.verdict]
+        out.print(f"{label}: [{style}]{score.verdict.upper()}[/{style}] score {score.score:.1f}/100 ({parts})")
+    for note in p.notes:
+        out.print(f"  note: {note}")
+
+
+def _envelope(name: str, literature):
+    from actuator_design.domain.envelope import get_envelope
+
+    return get_envelope(name, database(literature))
+
+
+@app.command("predict")
+def predict(
+    design: Path = typer.Argument(..., metavar="DESIGN.toml", help="Design file (see data/README.md)."),
+    envelope: str = EnvelopeOption,
+    literature: Optional[List[Path]] = LiteratureOption,
+    as_json: bool = JsonOption,
+) -> None:
+    """Predict a design's force-length and force-velocity curves at maximal activation, fit eq (1)/(2)
+    to them and score both against the envelope. Exit 0 (the verdicts are in the output), 3 for a bad
+    design file."""
+    from actuator_design.work.design.predict import predict_design_file
+
+    p = predict_design_file(design, _envelope(envelope, literature))
+    if as_json:
+        emit_json({"prediction": p.to_dict()})
+        return
+    _print_prediction(console(), p)
+
+
+class _Progress:
+    """Rich progress bars on stderr while a search runs (only when stderr is a terminal)."""
+
+    def __init__(self):
+        self.bar = None
+        self.tasks = {}
+        if sys.stderr.isatty():
+            from rich.progress import Progress
+
+            self.bar = Progress(console=console(stderr=True), transient=True)
+
+    def __enter__(self):
+        if self.bar:
+            self.bar.start()
+        return self
+
+    def __exit__(self, *exc):
+        if self.bar:
+            self.bar.stop()
+
+    def __call__(self, stage: str, done: int, total: int) -> None:
+        if not self.bar:
+            return
+        if stage not in self.tasks:
+            label = {"evaluate": "evaluating designs", "refine": "refining the best designs"}[stage]
+            self.tasks[stage] = self.bar.add_task(label, total=total)
+        self.bar.update(self.tasks[stage], completed=done)
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """True when ``a`` and ``b`` name the same existing file."""
+    try:
+        return a.exists() and b.exists() and a.resolve() == b.resolve()
+    except OSError:
+        return False
+
+
+def _print_search(out, r, written: Path | None) -> None:
+    from rich.table import Table
+
+    out.print(f"[bold]{r.space.name}[/bold]: {r.evaluated} designs sampled ({r.sampler}, seed {r.seed}), "
+              f"{r.feasible} meet the constraints; envelope {r.envelope}")
+    out.print(f"best sampled score {r.best_sample_score:.3f}; after refinement {r.best_score:.3f}"
+              + (" (refinement improved on every sample)" if r.improved else " (no refinement beat the best sample)"))
+    best = Table(title="Best design", title_justify="left")
+    for col in ("variable", "value", "range", "d score / unit", "score per 10% of range", "elasticity"):
+        best.add_column(col, justify="right" if col != "variable" else "left")
+    ranges = {v.key: (v.lower, v.upper) for v in r.space.variables}
+    for s in r.sensitivity:
+        lo, hi = ranges[s["key"]]
+        best.add_row(s["key"], fmt(s["value"]), f"{lo:g}–{hi:g}", fmt(s["derivative"], 3),
+                     fmt(s["per_tenth_of_range"], 3), fmt(s["elasticity"], 3))
+    out.print(best)
+    if r.margins:
+        cons = Table(title="Constraints", title_justify="left")
+        for col in ("constraint", "limit", "value", "margin"):
+            cons.add_column(col, justify="right" if col != "constraint" else "left")
+        for name, m in r.margins.items():
+            style = "green" if m["margin"] >= 0 else "red"
+            cons.add_row(name, f"{m['limit']:g} {m['unit']}", f"{m['value']:.4g} {m['unit']}",
+                         f"[{style}]{100 * m['margin']:+.1f}%[/{style}]")
+        out.print(cons)
+    for goal, front in r.pareto.items():
+        label = {"f0_n": "force at Lo [N]", "stroke_mm": "stroke [mm]"}[goal]
+        pts = front["points"]
+        out.print(f"Pareto front, score v. {label}: {front['note']}")
+        if front["competing"]:
+            picks = sorted({round(j * (len(pts) - 1) / 7) for j in range(8)})
+            shown = pts if len(pts) <= 8 else [pts[i] for i in picks]
+            out.print("  " + "   ".join(f"{p['score']:.2f} @ {p[goal]:.4g}" for p in shown))
+    p = r.prediction
+    for label, score in (("curves", p.score), ("fitted constants", p.parameter_score)):
+        style = _STYLE[score.verdict]
+        failed = ", ".join(c.name for c in score.failures)
+        out.print(f"best design, {label}: [{style}]{score.verdict.upper()}[/{style}] score {score.score:.1f}/100"
+                  + (f" — failed: {failed}" if failed else ""))
+    if written:
+        out.print(f"wrote {written} (predict it with: actuator-design design predict {written})")
+
+
+@app.command("search")
+def search(
+    space: Path = typer.Argument(..., metavar="SPACE.toml", help="Search space (see data/README.md)."),
+    budget: Optional[int] = typer.Option(None, "--budget", metavar="N",
+                                         help="Designs to sample (default: the file's [search] budget)."),
+    seed: Optional[int] = typer.Option(None, "--seed", metavar="N", help="Sampler seed (default: the file's)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", metavar="BEST.toml",
+                                          help="Write the best design as a design file."),
+    force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
+    envelope: str = EnvelopeOption,
+    literature: Optional[List[Path]] = LiteratureOption,
+    as_json: bool = JsonOption,
+) -> None:
+    """Sample a design space, score every design with the vectorized comparator, refine the best
+    with Nelder–Mead, and report the best design, its margins, the score's sensitivity to each
+    variable and the Pareto fronts of score against force and stroke. Exit 3 for a bad space file or
+    when no design meets the constraints, 5 when the output cannot be written."""
+    from actuator_design.domain.design import design_to_toml
+    from actuator_design.errors import OutputError, UsageError
+    from actuator_design.outputs import check_output_path, write_text_atomic
+    from actuator_design.work.design.search import search_designs
+    from actuator_design.work.design.space import load_space
+
+    if budget is not None and budget < 16:
+        raise UsageError(f"--budget {budget} is too small; sample at least 16 designs")
+    if seed is not None and seed < 0:
+        raise UsageError(f"--seed {seed} must be >= 0")
+    env = _envelope(envelope, literature)
+    spec = load_space(space)
+    inputs = [space] + ([Path(spec.base_source)] if spec.base_source else [])
+    if output is not None:
+        if any(_same_file(output, item) for item in inputs):
+            raise OutputError("refusing to write over an input file; choose another output path", source=output)
+        check_output_path(output, inputs=inputs, force=force)
+    with _Progress() as progress:
+        result = search_designs(spec, env, budget=budget, seed=seed, progress=progress)
+    if output is not None:
+        header = (f"Best design of search space '{spec.name}' ({space}), actuator-design design search\n"
+                  f"score {result.best_score:.4f} against envelope {result.envelope}; "
+                  f"{result.evaluated} designs sampled ({result.sampler}, seed {result.seed})")
+        write_text_atomic(output, design_to_toml(result.best, header=header))
+    if as_json:
+        emit_json({"search": result.to_dict(), "output": str(output) if output else None})
+        return
+    _print_search(console(), result, output)

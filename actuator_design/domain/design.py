@@ -1,0 +1,496 @@
+"""Design spec of a McKibben artificial muscle, read from TOML and validated field by field.
+
+A design file names what an engineer chooses when building the actuator: the braided muscle
+(rest length, diameter, braid angle — or thread length and turns), the drive (maximum pressure, the
+supply's velocity limit), the friction of braid and bladder and an optional parallel damper. Keys
+carry their unit (``rest_length_mm``, ``max_pressure_kpa``); :class:`Design` converts to SI.
+
+Example (``data/designs/bare_mckibben.toml`` and ``damped_mckibben.toml`` ship with the package)::
+
+    name = "bare-mckibben"
+    [muscle]
+    rest_length_mm = 300.0
+    diameter_mm = 14.0            # rest diameter D = 2 r0
+    braid_angle_deg = 22.0        # rest braid angle alpha0, thread to muscle axis
+    [drive]
+    max_pressure_kpa = 500.0
+    max_velocity_mm_s = 1500.0
+    [damper]
+    type = "orifice"
+    piston_area_mm2 = 314.0
+    orifice_area_mm2 = 4.0
+
+Braid geometry. Give either ``braid_angle_deg`` and ``diameter_mm``, or ``thread_length_mm`` and
+``turns`` (all four when they agree to 0.5 %); the rest follows from the braid's inextensible
+threads (Chou & Hannaford 1996): ``B = L0 / cos(alpha0)`` and ``N = B sin(alpha0) / (pi D)``.
+The rest braid angle must lie below 54.7° (``3 cos^2 alpha0 > 1``), or the muscle pushes at rest.
+
+Errors are :class:`~actuator_design.errors.ValidationError` naming the file and the field, e.g.
+``design.toml: field 'muscle.braid_angle_deg': must be between 0 and 90 degrees, exclusive (got 95)``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any, Literal, Mapping
+
+import numpy as np
+import pydantic
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic_core import PydanticCustomError
+
+from actuator_design.errors import InputFileError, ValidationError
+from actuator_design.models.damping import orifice_damper_coefficient
+
+#: Braid angle [deg] at which an ideal McKibben muscle exerts no force (3 cos^2 = 1).
+ZERO_FORCE_BRAID_ANGLE_DEG = math.degrees(math.acos(1.0 / math.sqrt(3.0)))
+#: Relative disagreement tolerated when a file gives both braid-geometry pairs.
+GEOMETRY_TOLERANCE = 5e-3
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+
+
+def estimated_muscle_mass_kg(diameter_m, rest_length_m, wall_m, bladder_density, braid_areal_density,
+                             fittings_kg):
+    """Mass estimate of a McKibben muscle [kg]: bladder tube + braided sleeve + end fittings.
+
+    ``m = pi D L0 (t rho_b + sigma_braid) + m_fittings`` (thin-walled tube of wall ``t``; sleeve of
+    areal density ``sigma_braid``). Vectorized over numpy arrays.
+
+    Parameters
+    ----------
+    diameter_m, rest_length_m, wall_m : array_like
+        Rest diameter D, rest length L0 and bladder wall t [m].
+    bladder_density : array_like
+        Bladder material density [kg/m³].
+    braid_areal_density : array_like
+        Braided sleeve mass per area [kg/m²].
+    fittings_kg : array_like
+        Both end fittings [kg].
+    """
+    area = np.pi * np.asarray(diameter_m, dtype=float) * np.asarray(rest_length_m, dtype=float)
+    return area * (np.asarray(wall_m, dtype=float) * bladder_density + braid_areal_density) + fittings_kg
+
+
+def _rule(field: str, message: str) -> PydanticCustomError:
+    """A cross-field error attached to ``field`` of the model that raises it."""
+    return PydanticCustomError("design_rule", "{message}", {"field": field, "message": message})
+
+
+class _Spec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+class MuscleSpec(_Spec):
+    """The braided muscle: geometry, bladder and Tondu & Lopez's correction factor.
+
+    Attributes
+    ----------
+    rest_length_mm : float
+        Rest length L0 [mm]: the longest working length, at which the braid angle is alpha0.
+    diameter_mm : float or None
+        Rest diameter D = 2 r0 [mm].
+    braid_angle_deg : float or None
+        Rest braid angle alpha0 [deg], strictly between 0 and 90 and below 54.7 to pull.
+    thread_length_mm : float or None
+        Length B of one braid thread [mm] (> L0).
+    turns : float or None
+        Turns N a thread makes around the muscle.
+    correction_factor : float
+        Tondu & Lopez (2000) k >= 1 for end effects (1: ideal cylinder = Chou & Hannaford).
+    threshold_pressure_kpa : float
+        Pressure to stretch the bladder before the braid carries load [kPa] (simple threshold term,
+        :func:`~actuator_design.models.mckibben.effective_pressure`).
+    bladder_wall_mm, bladder_density_kg_m3, braid_areal_density_kg_m2, fittings_mass_g : float
+        For the mass estimate (:attr:`Design.mass_kg`): bladder tube wall, its density (1100:
+        silicone), the braided sleeve's mass per area (0.12 kg/m²: PET sleeve), both end fittings.
+    mass_g : float or None
+        Measured mass of the muscle [g]; replaces the estimate when given.
+    """
+
+    rest_length_mm: Positive
+    diameter_mm: Positive | None = None
+    braid_angle_deg: float | None = None
+    thread_length_mm: Positive | None = None
+    turns: Positive | None = None
+    correction_factor: Annotated[float, Field(ge=1, le=3, allow_inf_nan=False)] = 1.0
+    threshold_pressure_kpa: NonNegative = 0.0
+    bladder_wall_mm: NonNegative = 1.6
+    bladder_density_kg_m3: Positive = 1100.0
+    braid_areal_density_kg_m2: NonNegative = 0.12
+    fittings_mass_g: NonNegative = 40.0
+    mass_g: Positive | None = None
+
+    @field_validator("braid_angle_deg")
+    @classmethod
+    def _angle_open_interval(cls, value):
+        if value is None:
+            return value
+        if not math.isfinite(value) or not 0.0 < value < 90.0:
+            raise PydanticCustomError("braid_angle", "must be between 0 and 90 degrees, exclusive "
+                                      "(got {value})", {"value": _show(value)})
+        return value
+
+    @model_validator(mode="after")
+    def _geometry(self):
+        pair_angle = self.braid_angle_deg is not None and self.diameter_mm is not None
+        pair_thread = self.thread_length_mm is not None and self.turns is not None
+        if not (pair_angle or pair_thread):
+            given = [k for k in ("braid_angle_deg", "diameter_mm", "thread_length_mm", "turns")
+                     if getattr(self, k) is not None]
+            raise _rule("braid_angle_deg" if "diameter_mm" in given else "diameter_mm",
+                        "the braid geometry is incomplete (given: " + (", ".join(given) or "none")
+                        + "); give braid_angle_deg and diameter_mm, or thread_length_mm and turns")
+        if pair_thread:
+            if self.thread_length_mm <= self.rest_length_mm:
+                raise _rule("thread_length_mm", f"must exceed rest_length_mm = {_show(self.rest_length_mm)} "
+                            f"(got {_show(self.thread_length_mm)}): a thread runs helically along the muscle")
+            angle = math.degrees(math.acos(self.rest_length_mm / self.thread_length_mm))
+            diameter = self.thread_length_mm * math.sin(math.radians(angle)) / (math.pi * self.turns)
+            if pair_angle:
+                for name, given, derived in (("braid_angle_deg", self.braid_angle_deg, angle),
+                                             ("diameter_mm", self.diameter_mm, diameter)):
+                    if abs(given - derived) > GEOMETRY_TOLERANCE * derived:
+                        raise _rule(name, f"{_show(given)} disagrees with {_show(derived)} from "
+                                    "thread_length_mm and turns; give one pair only")
+        else:
+            angle = self.braid_angle_deg
+        if angle >= ZERO_FORCE_BRAID_ANGLE_DEG:
+            field = "braid_angle_deg" if pair_angle else "thread_length_mm"
+            raise _rule(field, f"the rest braid angle {angle:.4g}° is not below "
+                        f"{ZERO_FORCE_BRAID_ANGLE_DEG:.2f}° (3 cos² = 1): the muscle would not pull; "
+                        "use a flatter braid (smaller angle)")
+        return self
+
+    @property
+    def braid_angle_rad(self) -> float:
+        """Rest braid angle alpha0 [rad], from either geometry pair."""
+        if self.braid_angle_deg is not None:
+            return math.radians(self.braid_angle_deg)
+        return math.acos(self.rest_length_mm / self.thread_length_mm)
+
+    @property
+    def diameter_m(self) -> float:
+        """Rest diameter D = 2 r0 [m]."""
+        if self.diameter_mm is not None:
+            return self.diameter_mm * 1e-3
+        return self.thread_length_m * math.sin(self.braid_angle_rad) / (math.pi * self.turns)
+
+    @property
+    def thread_length_m(self) -> float:
+        """Thread length ``B = L0 / cos(alpha0)`` [m]."""
+        if self.thread_length_mm is not None:
+            return self.thread_length_mm * 1e-3
+        return self.rest_length_mm * 1e-3 / math.cos(self.braid_angle_rad)
+
+    @property
+    def turn_count(self) -> float:
+        """Turns ``N = B sin(alpha0) / (pi D)``."""
+        if self.turns is not None:
+            return float(self.turns)
+        return self.thread_length_m * math.sin(self.braid_angle_rad) / (math.pi * self.diameter_m)
+
+
+class DriveSpec(_Spec):
+    """The activation (pressure) and the supply's speed limit.
+
+    Attributes
+    ----------
+    max_pressure_kpa : float
+        Maximal gauge pressure: the maximal activation the envelope applies at [kPa].
+    max_velocity_mm_s : float
+        Largest shortening velocity the drive allows unloaded [mm/s] (valve and tubing flow); VLo of
+        an actuator whose own force does not vanish at a lower speed.
+    """
+
+    max_pressure_kpa: Positive
+    max_velocity_mm_s: Positive
+
+
+class FrictionSpec(_Spec):
+    """Braid-on-bladder Coulomb friction, proportional to the static force.
+
+    Attributes
+    ----------
+    coefficient : float
+        Friction force as a fraction of the static force, ``F_c = coefficient x F_static`` (Tondu &
+        Lopez 2000 report hysteresis growing with pressure), in [0, 1).
+    smoothing_velocity_mm_s : float
+        Velocity over which friction changes sign [mm/s] (:func:`~actuator_design.models.damping.coulomb_friction`).
+    """
+
+    coefficient: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.0
+    smoothing_velocity_mm_s: Positive = 5.0
+
+
+class DamperSpec(_Spec):
+    """Optional parallel damper: none, linear (viscous) or fixed-orifice hydraulic (Klute et al. 2002).
+
+    Attributes
+    ----------
+    type : {"none", "linear", "orifice"}
+    coefficient_n_s_per_m : float
+        Linear damper: ``F = c v`` [N s/m].
+    coefficient_n_s2_per_m2 : float
+        Orifice damper given directly: ``F = c_q v |v|`` [N s²/m²].
+    piston_area_mm2, orifice_area_mm2 : float
+        Orifice damper from its geometry (instead of ``coefficient_n_s2_per_m2``) [mm²];
+        ``c_q = rho A_p^3 / (2 C_d^2 A_o^2)``.
+    fluid_density_kg_m3 : float
+        Hydraulic fluid density [kg/m³] (870: mineral oil).
+    discharge_coefficient : float
+        Orifice discharge coefficient C_d in (0, 1] (0.61: sharp-edged).
+    mass_g : float
+        Mass of the damper [g], added to the design's mass.
+    """
+
+    type: Literal["none", "linear", "orifice"] = "none"
+    coefficient_n_s_per_m: Positive | None = None
+    coefficient_n_s2_per_m2: Positive | None = None
+    piston_area_mm2: Positive | None = None
+    orifice_area_mm2: Positive | None = None
+    fluid_density_kg_m3: Positive | None = None
+    discharge_coefficient: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] | None = None
+    mass_g: NonNegative = 0.0
+
+    @model_validator(mode="after")
+    def _by_type(self):
+        orifice_keys = ("coefficient_n_s2_per_m2", "piston_area_mm2", "orifice_area_mm2",
+                        "fluid_density_kg_m3", "discharge_coefficient")
+        allowed = {"none": (), "linear": ("coefficient_n_s_per_m",), "orifice": orifice_keys}[self.type]
+        for key in ("coefficient_n_s_per_m",) + orifice_keys:
+            if getattr(self, key) is not None and key not in allowed:
+                raise _rule(key, f"does not apply to a damper of type '{self.type}'; remove it or "
+                            "change type")
+        if self.type == "linear" and self.coefficient_n_s_per_m is None:
+            raise _rule("coefficient_n_s_per_m", "is required for a linear damper (F = c v, N s/m)")
+        if self.type == "orifice":
+            geometry = self.piston_area_mm2 is not None or self.orifice_area_mm2 is not None
+            if self.coefficient_n_s2_per_m2 is not None and geometry:
+                raise _rule("coefficient_n_s2_per_m2", "give either the coefficient or "
+                            "piston_area_mm2 and orifice_area_mm2, not both")
+            if self.coefficient_n_s2_per_m2 is None:
+                for key in ("piston_area_mm2", "orifice_area_mm2"):
+                    if getattr(self, key) is None:
+                        raise _rule(key, "is required for an orifice damper (or give "
+                                    "coefficient_n_s2_per_m2)")
+                if self.orifice_area_mm2 >= self.piston_area_mm2:
+                    raise _rule("orifice_area_mm2", f"must be smaller than piston_area_mm2 = "
+                                f"{_show(self.piston_area_mm2)} (got {_show(self.orifice_area_mm2)})")
+        return self
+
+    @property
+    def linear_coefficient(self) -> float:
+        """Linear damping coefficient c [N s/m] (0 unless ``type = "linear"``)."""
+        return float(self.coefficient_n_s_per_m) if self.type == "linear" else 0.0
+
+    @property
+    def orifice_coefficient(self) -> float:
+        """Quadratic coefficient c_q [N s²/m²] (0 unless ``type = "orifice"``)."""
+        if self.type != "orifice":
+            return 0.0
+        if self.coefficient_n_s2_per_m2 is not None:
+            return float(self.coefficient_n_s2_per_m2)
+        return float(orifice_damper_coefficient(self.piston_area_mm2 * 1e-6, self.orifice_area_mm2 * 1e-6,
+                                                self.fluid_density_kg_m3 or 870.0,
+                                                self.discharge_coefficient or 0.61))
+
+
+class Design(_Spec):
+    """A McKibben artificial muscle design (see the module docstring for the file format).
+
+    Attributes
+    ----------
+    name : str
+    description : str
+    muscle : MuscleSpec
+    drive : DriveSpec
+    friction : FrictionSpec
+    damper : DamperSpec
+    """
+
+    name: Annotated[str, Field(min_length=1)] = "design"
+    description: str = ""
+    muscle: MuscleSpec
+    drive: DriveSpec
+    friction: FrictionSpec = FrictionSpec()
+    damper: DamperSpec = DamperSpec()
+
+    @property
+    def rest_length_m(self) -> float:
+        """L0 [m]."""
+        return self.muscle.rest_length_mm * 1e-3
+
+    @property
+    def mass_kg(self) -> float:
+        """Mass [kg]: the measured ``muscle.mass_g`` or the estimate bladder tube + braided sleeve +
+        fittings (``pi D L0`` times wall x density, and times the sleeve's areal density), plus the
+        damper's ``mass_g``."""
+        m = self.muscle
+        if m.mass_g is not None:
+            muscle = m.mass_g * 1e-3
+        else:
+            muscle = float(estimated_muscle_mass_kg(m.diameter_m, self.rest_length_m, m.bladder_wall_mm * 1e-3,
+                                                    m.bladder_density_kg_m3, m.braid_areal_density_kg_m2,
+                                                    m.fittings_mass_g * 1e-3))
+        return muscle + self.damper.mass_g * 1e-3
+
+    def derived(self) -> dict:
+        """Derived geometry and damping in the file's units (JSON-ready)."""
+        m = self.muscle
+        return {"braid_angle_deg": math.degrees(m.braid_angle_rad), "diameter_mm": m.diameter_m * 1e3,
+                "thread_length_mm": m.thread_length_m * 1e3, "turns": m.turn_count,
+                "linear_damping_n_s_per_m": self.damper.linear_coefficient,
+                "orifice_damping_n_s2_per_m2": self.damper.orifice_coefficient,
+                "mass_g": self.mass_kg * 1e3}
+
+    def to_dict(self) -> dict:
+        """The spec as given (None fields left out), JSON-ready."""
+        return self.model_dump(mode="json", exclude_none=True)
+
+
+# -- loading --------------------------------------------------------------------------------------
+
+def _show(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    return repr(value) if isinstance(value, str) else str(value)
+
+
+def _loc(error: Mapping) -> str:
+    parts = [str(p) for p in error.get("loc", ()) if not isinstance(p, int)]
+    ctx = error.get("ctx") or {}
+    if error.get("type") == "design_rule":
+        parts.append(ctx["field"])
+    return ".".join(parts) or "(top level)"
+
+
+def _message(error: Mapping) -> str:
+    kind, ctx, value = error.get("type"), error.get("ctx") or {}, error.get("input")
+    got = f" (got {_show(value)})"
+    if kind == "extra_forbidden":
+        return "unknown key; check its spelling against the design file format (data/README.md)"
+    if kind == "missing":
+        return "is required"
+    if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+        op = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
+              "less_than_equal": "<="}[kind]
+        bound = next(iter(v for k, v in ctx.items() if k in ("gt", "ge", "lt", "le")))
+        return f"must be {op} {_show(bound)}{got}"
+    if kind in ("float_parsing", "float_type", "int_parsing", "int_type"):
+        return f"must be a number{got}"
+    if kind == "finite_number":
+        return f"must be a finite number{got}"
+    if kind in ("string_type", "string_too_short"):
+        return f"must be a non-empty string{got}"
+    if kind == "literal_error":
+        return f"must be one of {ctx.get('expected')}{got}"
+    if kind in ("model_type", "model_attributes_type", "dict_type"):
+        return f"must be a table (a [section] of keys){got}"
+    return error.get("msg", "is invalid")
+
+
+def design_from_mapping(data: Mapping, *, source=None, name: str | None = None) -> Design:
+    """Validate a parsed design (e.g. from TOML) and return the :class:`Design`.
+
+    Parameters
+    ----------
+    data : Mapping
+        The file's tables.
+    source : str or path-like, optional
+        File named in error messages.
+    name : str, optional
+        Default ``name`` when the data gives none (the file stem).
+
+    Raises
+    ------
+    ValidationError
+        One line naming the first offending field, the problem and the value.
+    """
+    payload = dict(data)
+    if name is not None:
+        payload.setdefault("name", name)
+    try:
+        return Design.model_validate(payload)
+    except pydantic.ValidationError as exc:
+        errors = exc.errors(include_url=False)
+        first = errors[0]
+        more = f" ({len(errors) - 1} more problem(s) in the file)" if len(errors) > 1 else ""
+        raise ValidationError(_message(first) + more, source=source,
+                              where=f"field '{_loc(first)}'") from None
+
+
+def load_design(path: os.PathLike | str) -> Design:
+    """Read and validate a design TOML file.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    Design
+
+    Raises
+    ------
+    InputFileError
+        Missing or unreadable file, or invalid TOML.
+    ValidationError
+        A field is missing, unknown or out of range (the message names it).
+    """
+    p = Path(path)
+    try:
+        text = p.read_bytes().decode("utf-8-sig")
+    except FileNotFoundError:
+        raise InputFileError("file not found; check the path", source=p) from None
+    except IsADirectoryError:
+        raise InputFileError("is a directory; give a design TOML file", source=p) from None
+    except OSError as exc:
+        raise InputFileError(f"cannot read the file ({exc.strerror})", source=p) from None
+    except UnicodeDecodeError:
+        raise InputFileError("is not UTF-8 text; a design file is TOML", source=p) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputFileError(f"is not valid TOML ({exc})", source=p) from None
+    return design_from_mapping(data, source=p, name=p.stem)
+
+
+# -- writing --------------------------------------------------------------------------------------
+
+def _toml_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(float(value)) if isinstance(value, float) else str(value)
+    return json.dumps(str(value), ensure_ascii=False)
+
+
+def design_to_toml(design: Design, header: str = "") -> str:
+    """A design as TOML text that :func:`load_design` reads back to an equal :class:`Design`.
+
+    Parameters
+    ----------
+    design : Design
+    header : str
+        Comment lines put on top (without the leading ``#``).
+    """
+    data = design.to_dict()
+    lines = [f"# {line}".rstrip() for line in header.splitlines()]
+    for key in ("name", "description"):
+        if data.get(key):
+            lines.append(f"{key} = {_toml_value(data[key])}")
+    for section in ("muscle", "drive", "friction", "damper"):
+        lines += ["", f"[{section}]"]
+        lines += [f"{k} = {_toml_value(v)}" for k, v in data[section].items()]
+    return "\n".join(lines) + "\n"
+
+
+__all__ = ["Design", "MuscleSpec", "DriveSpec", "FrictionSpec", "DamperSpec", "load_design",
+           "design_from_mapping", "design_to_toml", "estimated_muscle_mass_kg",
+           "ZERO_FORCE_BRAID_ANGLE_DEG"]
