@@ -14,5 +14,14 @@ def register(app: typer.Typer) -> None:
     from actuator_design.cli import import_cmd, inspect_cmd
     app.command("import")(import_cmd.command)
     app.command("inspect")(inspect_cmd.command)
+    from actuator_design.cli import fit_cmd
+    app.command("fit")(fit_cmd.command)
     from actuator_design.cli import check_cmd
     app.command("check")(check_cmd.command)
+    from actuator_design.cli import report_cmd
+    app.command("report")(report_cmd.command)
+    app.command("demo")(report_cmd.demo)
+    from actuator_design.cli import extract_cmd
+    app.command("extract")(extract_cmd.command)
+    from actuator_design.cli import design_cmd
+    app.add_typer(design_cmd.app, name="design")

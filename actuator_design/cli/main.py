@@ -3,22 +3,31 @@
 Only this module turns the package's exceptions into exit codes (see :mod:`actuator_design.errors`).
 Without ``--debug`` a failure prints one line on stderr and no traceback. ``--debug`` may stand
 anywhere on the command line; it is moved in front so the app callback receives it.
+
+SIGINT (Ctrl-C) and SIGTERM both unwind the run as ``KeyboardInterrupt``, so every ``atomic_path``
+block removes its temporary file and no output is replaced: exit code 130 after SIGINT, 143 after
+SIGTERM, with one line on stderr.
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import sys
+import threading
 
 import typer
 
 from actuator_design import __version__
 from actuator_design.cli import commands
-from actuator_design.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE, ActuatorDesignError
+from actuator_design.errors import (
+    EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_USAGE, ActuatorDesignError,
+)
 
 EXIT_CODES_HELP = (
     "Exit codes: 0 ok, 1 a check failed, 2 usage error, 3 bad input data, 4 fit failure, "
-    "5 output cannot be written, 70 internal error, 130 interrupted. Add --debug anywhere to see tracebacks."
+    "5 output cannot be written, 70 internal error, 130 interrupted (SIGINT), 143 terminated (SIGTERM). "
+    "Add --debug anywhere to see tracebacks."
 )
 
 app = typer.Typer(
@@ -52,6 +61,25 @@ def _root(
 commands.register(app)
 
 
+_received: list[int] = []  # signals received during the current run
+
+
+def _on_signal(signum, frame) -> None:
+    """Unwind the run like Ctrl-C, so cleanup code (``finally``, ``atomic_path``) runs, for SIGTERM too."""
+    signal.signal(signum, signal.SIG_IGN)  # a repeated signal must not interrupt the cleanup
+    _received.append(signum)
+    raise KeyboardInterrupt
+
+
+def _interrupted() -> int:
+    """Print the one-line message of an interrupted run; 143 after SIGTERM, 130 otherwise."""
+    if _received and _received[-1] == signal.SIGTERM:
+        typer.echo("error: terminated (SIGTERM); no output was replaced", err=True)
+        return EXIT_TERMINATED
+    typer.echo("error: interrupted; no output was replaced", err=True)
+    return EXIT_INTERRUPTED
+
+
 def _debug_requested(argv: list[str]) -> bool:
     return "--debug" in argv or os.environ.get("ACTUATOR_DESIGN_DEBUG", "") not in ("", "0")
 
@@ -73,6 +101,19 @@ def main(argv: list[str] | None = None) -> int:
     debug = _debug_requested(args)
     if "--debug" in args:
         args = ["--debug"] + [a for a in args if a != "--debug"]
+    _received.clear()
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        previous = {signum: signal.signal(signum, _on_signal) for signum in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        return _run(args, debug)
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _run(args: list[str], debug: bool) -> int:
+    """Run the app on ``args`` and map what it raises to an exit code (see :func:`main`)."""
     try:
         result = app(args=args, prog_name="actuator-design", standalone_mode=False)
     except ActuatorDesignError as exc:
@@ -84,12 +125,8 @@ def main(argv: list[str] | None = None) -> int:
         return exc.exit_code
     except SystemExit as exc:
         return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_USAGE
-    except KeyboardInterrupt:
-        typer.echo("error: interrupted; no output was replaced", err=True)
-        return EXIT_INTERRUPTED
-    except typer.Abort:
-        typer.echo("error: aborted", err=True)
-        return EXIT_INTERRUPTED
+    except (KeyboardInterrupt, typer.Abort):
+        return _interrupted()
     except Exception as exc:
         # Usage errors of typer's command-line parser know how to show themselves (exit code 2).
         if callable(getattr(exc, "show", None)) and isinstance(getattr(exc, "exit_code", None), int):
@@ -100,5 +137,7 @@ def main(argv: list[str] | None = None) -> int:
         typer.echo(f"error: internal error ({type(exc).__name__}: {' '.join(str(exc).split())}); "
                    "rerun with --debug and report it", err=True)
         return EXIT_INTERNAL
+    if _received:  # typer turns KeyboardInterrupt into exit code 130 without a message
+        return _interrupted()
     # In non-standalone mode click returns the code of a raised typer.Exit as the result.
     return result if isinstance(result, int) else 0

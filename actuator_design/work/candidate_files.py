@@ -179,7 +179,7 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
     ------
     InputFileError, ValidationError
         Unknown or missing columns, non-numeric or NaN values, fewer than two samples, abscissae
-        not strictly increasing, dimensional columns without their scale.
+        not strictly increasing, non-positive lengths, dimensional columns without their scale.
     """
     path = Path(path)
     text = _read_text(path)
@@ -234,6 +234,11 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
             si, key, per = _SI[q]
             a = a * _unit_factor(unit, q, name.strip(), path) / (merged[key] * per)
         arrays[q] = a
+    if xq == "l" and arrays["l"].size and arrays["l"].min() <= 0:
+        i = int(np.argmin(arrays["l"]))
+        raise ValidationError(f"length {values['l'][i]:g} is not positive; force-length samples need "
+                              "actuator lengths, not displacements", source=path,
+                              where=f"line {body[1 + i][0]}")
     used = {k: merged[k] for k in sorted(needed)}
     return SampledCurve(kind, arrays[xq], arrays["f"], source=str(path), scales=used)
 

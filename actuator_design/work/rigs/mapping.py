@@ -141,6 +141,8 @@ def load_profile(path) -> RigProfile:
         The file is missing or not valid TOML.
     ValidationError
         A field is unknown or has a bad value.
+    UnitError
+        A unit is unknown or of the wrong dimension for its column.
     """
     from actuator_design.errors import InputFileError
 
@@ -156,7 +158,25 @@ def load_profile(path) -> RigProfile:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputFileError(f"profile is not valid TOML ({exc}); fix the syntax", source=path) from None
-    return profile_from_dict(data, source=path)
+    profile = profile_from_dict(data, source=path)
+    _check_profile_units(profile, source=path)
+    return profile
+
+
+def _check_profile_units(profile: RigProfile, *, source) -> None:
+    """Refuse a unit the profile gives that pint does not know or that has the wrong dimension.
+
+    Raises
+    ------
+    UnitError
+        Naming the profile file and the column.
+    """
+    for column, spec in profile.columns.items():
+        if spec.unit is None or column in tidy.UNITLESS:
+            continue
+        unit = units_mod.parse_unit(spec.unit, column=column, source=source)
+        if column in tidy.SI_UNITS:
+            units_mod.check_dimension(unit, tidy.SI_UNITS[column], column=column, source=source)
 
 
 def _toml_value(value) -> str:

@@ -207,10 +207,16 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
         data_rows.append(i)
     if not data_rows:
         last = nonblank[-1]
-        raise InputFileError(f"header on {line_of(last)} has no data rows after it; export the "
-                             "recording again with its data" if complete else
-                             f"no numeric data rows found near {line_of(last)}; check the format",
-                             source=source, where=line_of(last))
+        if complete or len(nonblank) < 2:
+            raise InputFileError(f"header on {line_of(last)} has no data rows after it; export the "
+                                 "recording again with its data", source=source, where=line_of(last))
+        # A long file whose head holds no row of numbers: name the first line after the header.
+        second = nonblank[1]
+        text = delimiter.join(rows[second])
+        text = text if len(text) <= 40 else text[:37] + "..."
+        raise InputFileError(f"no rows of numbers in the first {nonblank[-1] + 1} lines: after the header the "
+                             f"table must hold numbers, but {line_of(second)} reads {text!r}; check the "
+                             "format or export the data again", source=source, where=line_of(second))
     first_data = data_rows[-1]
     above = [i for i in nonblank if i < first_data]
     if not above:
