@@ -1,6 +1,6 @@
 """The bundled example campaign (``data/bench/``) as the ``demo`` command runs it.
 
-The campaign's description, ``data/bench/truth.json`` (written by ``data/generate_bench.py``), lists
+The campaign's description, ``data/bench/truth.json`` (written by ``data/tools/generate_bench.py``), lists
 one variant per actuator (the bare McKibben muscle and the same muscle with a parallel hydraulic
 damper), the files recorded for each, and the normalization the campaign was designed with: Lo is
 the tested length of maximal active isometric force at the maximal pressure. A McKibben muscle's

@@ -37,7 +37,7 @@ The model (all SI; shortening velocity ``v`` positive):
 Recording: 1 kHz, Gaussian sensor noise and constant sensor offsets (load cell, length transducer,
 pressure transducer); each file's header says the data are synthetic and lists these parameters.
 
-Run from the repository root: ``python data/generate_bench.py`` (deterministic: fixed seeds). It is
+Run from the repository root: ``python data/tools/generate_bench.py`` (deterministic: fixed seeds). It is
 kept in the repository but not shipped in the wheel.
 """
 
@@ -54,8 +54,8 @@ from scipy.optimize import brentq
 from actuator_design.models.damping import coulomb_friction, orifice_damper, orifice_damper_coefficient
 from actuator_design.models.mckibben import effective_pressure, tondu_lopez_force
 
-OUT = Path(__file__).resolve().parent / "bench"
-GENERATOR = "data/generate_bench.py"
+OUT = Path(__file__).resolve().parents[1] / "bench"
+GENERATOR = "data/tools/generate_bench.py"
 GENERATOR_VERSION = "2"
 
 #: Muscle, rig and recording parameters (SI). Typical of a lab McKibben (10 mm bore, 300 mm long).
