@@ -14,10 +14,11 @@ LAWS = ("force-length", "force-velocity", "both")
 
 
 def command(
-    data: Path = typer.Argument(..., metavar="DATA",
-                                help="Tidy table (CSV or parquet, headers like 'length [mm]', 'force [N]', "
-                                     "'velocity [mm/s]', optional 'activation [kPa]', 'trial') or any rig "
-                                     "file `import` reads."),
+    data: List[Path] = typer.Argument(..., metavar="DATA...",
+                                      help="Tidy tables of points (CSV or parquet, headers like 'length [mm]', "
+                                           "'force [N]', 'velocity [mm/s]', optional 'activation [kPa]', "
+                                           "'trial') or rig recordings (any file `import` reads); "
+                                           "recordings are extracted to steady-state points first."),
     law: str = typer.Option("both", "--law", metavar="LAW",
                             help="force-length, force-velocity or both (fit every law the table has rows for)."),
     lo: Optional[float] = typer.Option(None, "--lo", metavar="MM",
@@ -45,6 +46,12 @@ def command(
     The laws are those of Klute, Czerniecki & Hannaford (2002); fits are convex, from sufficient
     statistics, with the force-velocity fit refined to the force residual.
 
+    A single tidy table of points is streamed in chunks straight to the sufficient statistics. Rig
+    recordings (tables with a time column) and several files go through the same chain as `report`:
+    each file is read, its trials' steady-state points are extracted (isometric plateaus with passive
+    force subtracted, quick-release velocities; see `extract`), and all points are fitted together;
+    the JSON then lists every point with its file, trial, protocol and window under "points".
+
     Rows: force-length uses isometric rows (no velocity column, or |velocity| <= --isometric-below);
     force-velocity uses rows with a velocity (V >= 0 for Hill's law, isometric rows anchoring F0;
     V < 0 for the eccentric asymptote), leaving out isometric rows farther than 2 % from Lo. With an
@@ -62,25 +69,50 @@ def command(
     if not isometric_below >= 0:
         raise UsageError(f"--isometric-below must be >= 0 mm/s, not {isometric_below:g}")
     if output is not None:
-        check_output_path(output, inputs=[data], force=force)
+        check_output_path(output, inputs=data, force=force)
 
     import json
 
     from actuator_design.work.fitting.table import fit_table
     from actuator_design.work.rigs import iter_bench_chunks
 
-    chunks = iter_bench_chunks(data, format=format, mapping=map_items or None, profile=profile)
-    report = fit_table(chunks, law=law, lo=None if lo is None else lo / 1e3, f0=f0,
-                       v_lo=None if v_lo is None else v_lo / 1e3,
-                       bounds=None if bounds.strip().lower() == "none" else bounds,
-                       isometric_velocity=isometric_below / 1e3, source=str(data))
+    mapping = map_items or None
+    fit_bounds = None if bounds.strip().lower() == "none" else bounds
+    lo_m = None if lo is None else lo / 1e3
+    v_lo_m_s = None if v_lo is None else v_lo / 1e3
+    points = None
+    first = iter_bench_chunks(data[0], format=format, mapping=mapping, profile=profile)
+    head = next(iter(first), None)
+    if len(data) == 1 and head is not None and "time" not in head.columns:
+        chunks = _chain(head, first)
+        report = fit_table(chunks, law=law, lo=lo_m, f0=f0, v_lo=v_lo_m_s, bounds=fit_bounds,
+                           isometric_velocity=isometric_below / 1e3, source=str(data[0]))
+    else:
+        from actuator_design.work.pipeline import PipelineOptions, fit_bench
+
+        options = PipelineOptions(bounds=fit_bounds, lo_m=lo_m, f0_n=f0, v_lo_m_s=v_lo_m_s, law=law,
+                                  rig_format=format, rig_mapping=mapping, rig_profile=profile)
+        bench = fit_bench(list(data), options)
+        report, points = bench.fit, bench.points
+        if bench.notes:
+            from dataclasses import replace
+
+            report = replace(report, notes=tuple(report.notes) + tuple(bench.notes))
     doc = report.to_dict()
+    if points is not None:
+        doc["points"] = [p.to_dict() for p in points]
     if output is not None:
         write_text_atomic(output, json.dumps(doc, indent=2, ensure_ascii=False, allow_nan=False) + "\n")
     if as_json:
         emit_json(doc)
         return
     _print_human(doc, output)
+
+
+def _chain(head, rest):
+    """Yield ``head`` and then the remaining chunks of the same iterator."""
+    yield head
+    yield from rest
 
 
 def _print_human(doc: dict, output: Optional[Path]) -> None:
@@ -119,6 +151,8 @@ def _print_human(doc: dict, output: Optional[Path]) -> None:
         out.print(f"Activation levels fitted: {levels} {doc['activation']['unit'] or ''}")
     for note in doc["notes"]:
         out.print(f"note: {escape(note)}")
+    if doc.get("points") is not None:
+        out.print(f"{len(doc['points'])} extracted points fitted (listed with --json or in -o FIT.json)")
     if output is not None:
         out.print(f"wrote {output}")
 

@@ -89,6 +89,10 @@ class PipelineOptions:
         Report title; default from the candidate name.
     display_names : Mapping[str, str]
         Path -> the name to show for it (e.g. ``data/bench/x.csv`` for a bundled file).
+    law : str
+        Laws to fit to bench data: ``"both"``, ``"force-length"`` or ``"force-velocity"``.
+    rig_format, rig_mapping, rig_profile
+        Reader overrides passed to :func:`actuator_design.work.rigs.read_bench` for every bench file.
     """
 
     envelope: str = "klute2002"
@@ -98,6 +102,10 @@ class PipelineOptions:
     lo_m: float | None = None
     f0_n: float | None = None
     v_lo_m_s: float | None = None
+    law: str = "both"
+    rig_format: str | None = None
+    rig_mapping: object = None
+    rig_profile: object = None
     name: str | None = None
     title: str | None = None
     display_names: Mapping[str, str] = field(default_factory=dict)
@@ -369,7 +377,7 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
         if fit is not None:
             raise UsageError("give either bench data or a fit JSON, not both: the report would have two "
                              "sources for the same fits", source=str(bench[0]))
-        data = _fit_bench(bench, options)
+        data = fit_bench(bench, options)
         fit, extraction, traces = data.fit, data.points, data.traces
         for path, meta in zip(bench, data.metadata):
             rec = records[path]
@@ -439,7 +447,7 @@ def points_table(points):
     return table
 
 
-def _fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
+def fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
     """Read each bench file; extract points from raw time series; fit all points together.
 
     A file whose table has a ``time`` column is a raw recording: its trials are found and their
@@ -456,7 +464,8 @@ def _fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
 
     points, traces, frames, metadata = [], [], [], []
     for path in paths:
-        table = read_bench(path)
+        table = read_bench(path, format=options.rig_format, mapping=options.rig_mapping,
+                           profile=options.rig_profile)
         meta = table.attrs.get(ATTRS_KEY, {})
         metadata.append(meta)
         if "time" not in table.columns:
@@ -475,10 +484,10 @@ def _fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
     source = ", ".join(p.name for p in paths)
     fit_notes: list[str] = []
     try:
-        report = fit_table(combined, lo=options.lo_m, f0=options.f0_n, v_lo=options.v_lo_m_s,
-                           bounds=options.bounds, source=source)
+        report = fit_table(combined, law=options.law, lo=options.lo_m, f0=options.f0_n,
+                           v_lo=options.v_lo_m_s, bounds=options.bounds, source=source)
     except FitError as exc:
-        if "velocity" not in combined.columns:
+        if "velocity" not in combined.columns or options.law != "both":
             raise
         # Hill's law may not describe an actuator at all (a damper's v|v| force is concave where
         # Hill's hyperbola is convex). Report the force-length part and say why force-velocity is
@@ -505,5 +514,5 @@ def _candidate_from_fit(report: FitReport, paths: list[Path], samples=None) -> C
     return replace(candidate, force_velocity_samples=samples) if samples is not None else candidate
 
 
-__all__ = ["PipelineOptions", "assess", "classify", "key_findings", "measured_points", "peak_power",
-           "resolve_envelope", "N_FINDINGS"]
+__all__ = ["BenchData", "PipelineOptions", "assess", "classify", "fit_bench", "key_findings",
+           "measured_points", "peak_power", "resolve_envelope", "N_FINDINGS"]

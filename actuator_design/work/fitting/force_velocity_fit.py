@@ -302,6 +302,11 @@ def _unrefined(residual, algebraic: HillSolution, f0, stats, source):
     return _with_rms(algebraic, math.nan), _Refinement(x, full, gn if f0 is None else gn[1:, 1:], residual)
 
 
+#: a/F0 above which an unbounded Hill fit is reported as divergent: the hyperbola has become a line.
+#: Table 2 spans 0.12-0.81; a/F0 = 100 bends the curve by under 1 % of F0 over 0 <= V <= V0.
+DIVERGENT_A_REL = 100.0
+
+
 def _force_rms(residual, solution: HillSolution, stats: SufficientStats) -> float:
     """Weighted force RMS [N] of a solution; NaN where the hyperbola is not defined on the data."""
     ssr = residual.ssr(solution.f0_n / stats.y_scale, solution.a_rel, solution.b_m_s / stats.x_scale)
@@ -339,6 +344,10 @@ def _refined_quality(refinement: _Refinement, refined: HillSolution, f0, v_lo, s
                         law="Hill's hyperbola (eq 2)", variable="velocity")
     if text:
         warnings.append(text)
+    if refined.a_rel > DIVERGENT_A_REL:
+        warnings.append(f"Hill's a and b ran off to a/F0 = {refined.a_rel:.3g}: the force falls linearly or "
+                        "faster than linearly with velocity (no convex hyperbola fits), so Hill's law does "
+                        "not describe these data; judge the measured points instead")
     sst = residual.sst
     return FitQuality(n=n, dof=dof, rms_n=rms_n, rms=rms_n / refined.f0_n,
                       r2=1.0 - ssr / sst if sst > 0 else math.nan, parameters=tuple(names),
