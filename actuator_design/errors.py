@@ -36,7 +36,7 @@ class ActuatorDesignError(Exception):
     def __init__(self, message: str, *, source=None, where: str | None = None):
         self.message = " ".join(str(message).split())
         self.source = None if source is None else str(source)
-        self.where = where
+        self.where = None if where is None else " ".join(str(where).split())
         super().__init__(self.one_line())
 
     def one_line(self) -> str:

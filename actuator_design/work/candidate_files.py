@@ -245,6 +245,25 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
 
 # -- parameter and fit documents -----------------------------------------------------------------
 
+def _samples_path(value, part: str, source, base: Path) -> Path:
+    """The CSV a part's ``samples`` key points at, relative to the candidate file's folder.
+
+    Raises
+    ------
+    ValidationError
+        The value is not a file name, or no such file exists; the message names the candidate file.
+    """
+    where = f"{part}.samples"
+    if not isinstance(value, str) or not value.strip() or "\x00" in value:
+        raise ValidationError(f"samples = {value!r} is not a file name; give the CSV's path relative to "
+                              "this file, like samples = \"fl.csv\"", source=source, where=where)
+    path = base / value
+    if not path.is_file():
+        raise ValidationError(f"samples file {value!r} not found in '{base}'; check the path (relative to "
+                              "this file)", source=source, where=where)
+    return path
+
+
 def _part_from_table(part: str, table: Mapping, source, base: Path, scales, strict: bool):
     if not isinstance(table, Mapping):
         raise ValidationError(f"{part} must be a table of {', '.join(_PART_KEYS[part])}", source=source,
@@ -259,7 +278,7 @@ def _part_from_table(part: str, table: Mapping, source, base: Path, scales, stri
         if any(k in table for k in keys):
             raise ValidationError(f"[{part}] gives both samples and {', '.join(keys)}; give one",
                                   source=source, where=part)
-        curve = load_samples(base / str(table["samples"]), scales)
+        curve = load_samples(_samples_path(table["samples"], part, source, base), scales)
         if curve.kind != part:
             raise ValidationError(f"[{part}] samples file {table['samples']!r} holds a "
                                   f"{curve.kind.replace('_', '-')} curve", source=source, where=part)
@@ -380,6 +399,9 @@ def load_candidate_spec(spec: str, scales: Mapping[str, float] | None = None) ->
     if path.exists() or "+" not in spec:
         return load_candidate(path, scales)
     pieces = [load_candidate(Path(p), scales) for p in spec.split("+") if p]
+    if not pieces:
+        raise InputFileError("names no candidate file; give files joined by '+', like fl.csv+fv.csv",
+                             source=spec)
     combined = pieces[0]
     for other in pieces[1:]:
         combined = combined.combined(other)

@@ -481,7 +481,7 @@ def fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
     combined = frames[0] if len(frames) == 1 else pd.concat(frames, ignore_index=True)
     unit = next((m.get("activation_unit") for m in metadata if m.get("activation_unit")), None)
     combined.attrs = {ATTRS_KEY: {"activation_unit": unit}}
-    source = ", ".join(p.name for p in paths)
+    source = ", ".join(options.display_names.get(str(p), str(p)) for p in paths)
     fit_notes: list[str] = []
     try:
         report = fit_table(combined, law=options.law, lo=options.lo_m, f0=options.f0_n,

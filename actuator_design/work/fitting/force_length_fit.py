@@ -32,6 +32,9 @@ from actuator_design.work.fitting.sufficient_stats import SufficientStats, reduc
 #: Lengths spanning less than this fraction of their magnitude cannot separate k1, k2, k3.
 MIN_RELATIVE_LENGTH_SPAN = 2e-3
 
+#: Lengths closer than this fraction of their magnitude are equal up to rounding.
+EQUAL_LENGTHS_RELATIVE = 1e-12
+
 
 def fit_force_length(length, force, *, lo=None, f_lo=None, bounds=None, weights=None,
                      activation=None, source=None) -> ForceLengthFit:
@@ -92,10 +95,10 @@ def _check_design(stats: SufficientStats, source) -> None:
         raise ValidationError(f"length {stats.x_min:g} is not positive; eq 1 needs actuator lengths, not "
                               "displacements: correct the length channel (sign, zero offset)", source=source)
     span = stats.x_max - stats.x_min
-    if span == 0:
+    magnitude = max(abs(stats.x_min), abs(stats.x_max))
+    if span <= EQUAL_LENGTHS_RELATIVE * magnitude:  # equal up to rounding (e.g. means of equal lengths)
         raise ValidationError(f"all {stats.n} lengths are equal ({stats.x_min:g}); a force-length fit "
                               "needs at least 3 distinct lengths", source=source)
-    magnitude = max(abs(stats.x_min), abs(stats.x_max))
     if span < MIN_RELATIVE_LENGTH_SPAN * magnitude:
         raise ValidationError(f"lengths span only {100 * span / magnitude:.3g}% of their value "
                               f"({stats.x_min:g} to {stats.x_max:g}); all lie within 0.1% of one length, too "

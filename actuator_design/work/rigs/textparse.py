@@ -210,13 +210,14 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
         if complete or len(nonblank) < 2:
             raise InputFileError(f"header on {line_of(last)} has no data rows after it; export the "
                                  "recording again with its data", source=source, where=line_of(last))
-        # A long file whose head holds no row of numbers: name the first line after the header.
-        second = nonblank[1]
+        # A long file whose head does not end in rows of numbers: name the first line after the
+        # header (the first non-blank line) that holds none.
+        second = next(i for i in nonblank[1:] if numeric[i] == 0)
         text = delimiter.join(rows[second])
         text = text if len(text) <= 40 else text[:37] + "..."
-        raise InputFileError(f"no rows of numbers in the first {nonblank[-1] + 1} lines: after the header the "
-                             f"table must hold numbers, but {line_of(second)} reads {text!r}; check the "
-                             "format or export the data again", source=source, where=line_of(second))
+        raise InputFileError(f"the first {nonblank[-1] + 1} lines do not end in rows of numbers: after the "
+                             f"header the table must hold numbers, but {line_of(second)} reads {text!r}; "
+                             "check the format or export the data again", source=source, where=line_of(second))
     first_data = data_rows[-1]
     above = [i for i in nonblank if i < first_data]
     if not above:
