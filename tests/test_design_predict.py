@@ -16,7 +16,7 @@ from actuator_design.models.mckibben import chou_hannaford_force
 from actuator_design.resources import data_file
 from actuator_design.work.compare.vectorized import score_parameter_sets
 from actuator_design.work.design.batch import (
-    HILL_BOUNDS, VELOCITY_GRID, DesignBatch, hill_constants, normalization, parameter_sets, trapezoid_weights,
+    HILL_BOUNDS, VELOCITY_GRID, DesignBatch, hill_constants, parameter_sets, trapezoid_weights,
 )
 from actuator_design.work.design.predict import part_quality, predict_design, predict_design_file
 

@@ -141,14 +141,6 @@ class _Progress:
         self.bar.update(self.tasks[stage], completed=done)
 
 
-def _same_file(a: Path, b: Path) -> bool:
-    """True when ``a`` and ``b`` name the same existing file."""
-    try:
-        return a.exists() and b.exists() and a.resolve() == b.resolve()
-    except OSError:
-        return False
-
-
 def _print_search(out, r, written: Path | None) -> None:
     from rich.table import Table
 
@@ -210,7 +202,7 @@ def search(
     variable and the Pareto fronts of score against force and stroke. Exit 3 for a bad space file or
     when no design meets the constraints, 5 when the output cannot be written."""
     from actuator_design.domain.design import design_to_toml
-    from actuator_design.errors import OutputError, UsageError
+    from actuator_design.errors import UsageError
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.design.search import search_designs
     from actuator_design.work.design.space import load_space
@@ -223,8 +215,6 @@ def search(
     spec = load_space(space)
     inputs = [space] + ([Path(spec.base_source)] if spec.base_source else [])
     if output is not None:
-        if any(_same_file(output, item) for item in inputs):
-            raise OutputError("refusing to write over an input file; choose another output path", source=output)
         check_output_path(output, inputs=inputs, force=force)
     with _Progress() as progress:
         result = search_designs(spec, env, budget=budget, seed=seed, progress=progress)

@@ -33,14 +33,11 @@ def command(
     Trials come from the trial column, the Aurora protocol array or the stim channel; --window overrides.
     Each point keeps its file, trial, protocol, window and diagnostics (noise, drift, passive force).
     """
-    from actuator_design.errors import OutputError
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.extract import ExtractSettings, points_frame, points_from_rigs
 
     paths, items = split_paths_and_map(rigfiles, map_items)
     if output is not None:
-        if any(p.resolve() == output.resolve() for p in paths):
-            raise OutputError("refusing to write over an input file; choose another output path", source=output)
         check_output_path(output, inputs=paths, force=force)
     settings = ExtractSettings(at_length_m=None if at_length is None else at_length * 1e-3)
     points = points_from_rigs(paths, protocol=protocol, window=window or None, format=format,

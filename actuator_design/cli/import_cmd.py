@@ -30,7 +30,7 @@ def command(
     overwritten; outputs are written atomically."""
     from actuator_design.errors import UsageError
     from actuator_design.outputs import check_output_path, write_text_atomic
-    from actuator_design.work.rigs.bench import import_to_file, refuse_inputs
+    from actuator_design.work.rigs.bench import import_to_file
     from actuator_design.work.rigs.mapping import profile_to_toml
 
     paths, items = split_paths_and_map(arguments, map_items)
@@ -38,7 +38,6 @@ def command(
         raise UsageError("give at least one rig file to import")
     if save_profile is not None:
         inputs = paths + ([profile] if profile else []) + [output]
-        refuse_inputs(save_profile, inputs)
         check_output_path(save_profile, inputs=inputs, force=force)
     result = import_to_file(paths, output, format=format, mapping=items or None, profile=profile,
                             force=force)

@@ -344,7 +344,7 @@ def build_content(assessment: Assessment, figures: tuple[Figure, ...], extractio
                    f"Date: {meta.date.strftime('%Y-%m-%d %H:%M:%S UTC')} ({meta.date_source})",
                    *(f"{name} {version}" for name, version in meta.versions),
                    *(f"SHA-256 {f.sha256}  {f.name}" for f in assessment.inputs),
-                   f"Comparator settings: " + ", ".join(f"{k} = {fmt(v)}" for k, v in s.settings.items()))
+                   "Comparator settings: " + ", ".join(f"{k} = {fmt(v)}" for k, v in s.settings.items()))
     sections = (
         Section("summary", "1. Summary", _summary_paragraphs(assessment)),
         Section("force-length", "2. Force-length", (), (fl_fig,)),

@@ -226,9 +226,7 @@ def force_length_figure(assessment: Assessment, *, literature_rows=None) -> Figu
                 label = f"candidate, eq (1): k = ({part.k1:.3g}, {part.k2:.3g}, {part.k3:.3g})"
             else:
                 x = np.linspace(part.x[0], part.x[-1], 400)
-                label = (f"candidate, measured ({part.x.size} samples, scored)" if hill_reference is not None
-                         or assessment.candidate.force_velocity_samples is part
-                         else f"candidate, sampled ({part.x.size} samples)")
+                label = f"candidate, sampled ({part.x.size} samples)"
             y = _candidate_fl(part, x)
             curve_values.append(y)
             ax.plot(x, y, color=CANDIDATE, lw=2.0, zorder=5, label=label)

@@ -19,7 +19,6 @@ import codecs
 import io
 import json
 import math
-import os
 import sys
 from dataclasses import asdict, dataclass, field
 from pathlib import Path

@@ -147,7 +147,7 @@ def _solve_algebraic(stats, f0, v_lo, box: _Box, source) -> HillSolution:
     _check_design(stats, 2 if f0 is not None else 3, source)
     vs, fs = stats.x_scale, stats.y_scale
     moments = stats.moments / stats.sum_w
-    m33, m3y, yy = moments[:3, :3], moments[:3, 3], moments[3, 3]
+    m33, m3y = moments[:3, :3], moments[:3, 3]
     f0_fixed = f0
     bounded = not (math.isinf(box.a_rel[0]) and math.isinf(box.a_rel[1])) or box.b_m_s != (0.0, math.inf)
     if f0 is None:

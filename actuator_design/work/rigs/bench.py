@@ -470,20 +470,6 @@ def save_bench(df, path, *, force: bool = False) -> Path:
     return out
 
 
-def refuse_inputs(out, inputs: Sequence) -> None:
-    """Raise :class:`OutputError` when ``out`` is one of ``inputs`` (same file after resolving).
-
-    :func:`actuator_design.outputs.check_output_path` makes the same check, but its
-    ``suppress(OSError)`` also swallows the :class:`OutputError` (an ``OSError``) it raises, so the
-    check is repeated here.
-    """
-    target = Path(out).resolve()
-    for item in inputs:
-        if Path(item).resolve() == target:
-            raise OutputError("refusing to write over an input file; choose another output path",
-                              source=out)
-
-
 def import_to_file(paths: Sequence, out, *, format=None, mapping=None, profile=None, force: bool = False,
                    chunksize: int = DEFAULT_CHUNKSIZE) -> dict:
     """Stream rig files into one tidy table on disk (the ``import`` command's work).
@@ -496,7 +482,6 @@ def import_to_file(paths: Sequence, out, *, format=None, mapping=None, profile=N
         ``{"output", "rows", "columns", "metadata", "plans"}`` for the command's report.
     """
     output_kind(out)
-    refuse_inputs(out, paths)
     out = check_output_path(out, inputs=list(paths), force=force)
     prepared, metadata = prepare(list(paths), format=format, mapping=mapping, profile=profile)
     columns = output_columns(prepared)
