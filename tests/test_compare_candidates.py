@@ -131,6 +131,10 @@ def test_reads_the_document_written_by_fit_result(tmp_path):
     path = tmp_path / "fit.json"
     path.write_text(json.dumps(fr.FitReport(fl, fv, source="rig.csv").to_dict()))
     c = load_candidate(path)
-    assert c.force_length == ForceLengthParameters(-6.0, 12.2, -5.1)
-    assert c.force_velocity == ForceVelocityParameters(0.2, 0.22, 1.4)
+    # the fit's measured ranges become the parts' valid ranges: lengths 70-120 mm over Lo = 100 mm,
+    # velocities 0-200 mm/s over the given VLo = 230 mm/s
+    assert c.force_length == ForceLengthParameters(-6.0, 12.2, -5.1, valid_range=c.force_length.valid_range)
+    assert c.force_length.valid_range == pytest.approx((0.7, 1.2), rel=1e-12)
+    assert c.force_velocity == ForceVelocityParameters(0.2, 0.22, 1.4, valid_range=c.force_velocity.valid_range)
+    assert c.force_velocity.valid_range == pytest.approx((0.0, 0.2 / 0.23), rel=1e-12)
     assert c.scales["lo_mm"] == pytest.approx(100.0)

@@ -86,7 +86,7 @@ def command(
     tolerance: float = typer.Option(0.02, "--tolerance", metavar="FLO",
                                     help="Force tolerance of band and sanity criteria [FLo]."),
     min_coverage: float = typer.Option(0.9, "--min-coverage", metavar="FRACTION",
-                                       help="Fraction of the operating range samples must cover."),
+                                       help="Fraction of the operating range that samples, or a fit's measured range, must cover."),
     peak_margin: float = typer.Option(0.1, "--peak-margin", metavar="L/LO",
                                       help="How far outside the length range the FL maximum may lie."),
     eccentric_range: Optional[Tuple[float, float]] = typer.Option(

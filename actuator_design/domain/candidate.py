@@ -10,6 +10,10 @@ A :class:`Candidate` has up to two parts, each either *parametric* or *sampled*:
 
 A part the candidate lacks is ``None`` and is reported "not assessed" by the comparator.
 
+A parametric part may carry a ``valid_range``: the abscissae (``l`` or ``v``) over which its
+constants rest on data, e.g. the lengths a fit was made over. Like a Table 1 row's footnoted range,
+it limits where the comparator judges the curve; None (hand-written constants) means unrestricted.
+
 A bench candidate may carry both: its fitted Hill constants as ``force_velocity`` (checked against
 the eq 3d/3e bounds) and its *measured* force-velocity points as ``force_velocity_samples`` (a
 sampled curve on which the band, sanity and eccentric criteria are judged), so an actuator whose
@@ -43,6 +47,27 @@ def _finite(name: str, value: float, source) -> float:
     return number
 
 
+def _valid_range(value, name: str, positive: bool) -> tuple[float, float] | None:
+    """A ``(low, high)`` pair of finite numbers with ``low < high`` (``low > 0`` if ``positive``), or None."""
+    if value is None:
+        return None
+    try:
+        low, high = value
+    except (TypeError, ValueError):
+        raise ValidationError(f"valid_range = {value!r} is not a pair; give [min, max] {name}") from None
+    low, high = _finite("valid_range min", low, None), _finite("valid_range max", high, None)
+    if not low < high:
+        raise ValidationError(f"valid_range [{low:g}, {high:g}] is empty; give [min, max] {name} with min < max")
+    if positive and low <= 0:
+        raise ValidationError(f"valid_range [{low:g}, {high:g}] starts at a non-positive length; give "
+                              f"normalized lengths {name} > 0")
+    return low, high
+
+
+def _range_dict(value) -> list | None:
+    return None if value is None else list(value)
+
+
 @dataclass(frozen=True)
 class ForceLengthParameters:
     """Constants of the isometric force-length law, Klute et al. (2002) eq (1).
@@ -51,19 +76,25 @@ class ForceLengthParameters:
     ----------
     k1, k2, k3 : float
         ``f = k1 l**2 + k2 l + k3`` with ``l = L/Lo`` and ``f = F/FLo`` [dimensionless].
+    valid_range : tuple of float or None
+        ``(l_min, l_max)`` [L/Lo] the constants rest on (a fit's measured lengths); None means
+        unrestricted. The comparator judges the curve only there.
     """
 
     k1: float
     k2: float
     k3: float
+    valid_range: tuple[float, float] | None = None
 
     def __post_init__(self):
         for name in ("k1", "k2", "k3"):
             object.__setattr__(self, name, _finite(name, getattr(self, name), None))
+        object.__setattr__(self, "valid_range", _valid_range(self.valid_range, "L/Lo", positive=True))
 
     def to_dict(self) -> dict:
-        """``{"kind": "parametric", "k1": …, "k2": …, "k3": …}``."""
-        return {"kind": "parametric", "k1": self.k1, "k2": self.k2, "k3": self.k3}
+        """``{"kind": "parametric", "k1": …, "k2": …, "k3": …, "valid_range": [l_min, l_max] or None}``."""
+        return {"kind": "parametric", "k1": self.k1, "k2": self.k2, "k3": self.k3,
+                "valid_range": _range_dict(self.valid_range)}
 
 
 @dataclass(frozen=True)
@@ -79,11 +110,15 @@ class ForceVelocityParameters:
     eccentric_asymptote : float or None
         Force the lengthening branch tends to [F/FLo]; None when the candidate does not state one
         (the eccentric criterion is then not assessed).
+    valid_range : tuple of float or None
+        ``(v_min, v_max)`` [V/VLo] of the concentric curve the constants rest on (a fit's measured
+        velocities, from ``v = 0`` where ``f = 1`` by normalization); None means unrestricted.
     """
 
     a_rel: float
     b_rel: float
     eccentric_asymptote: float | None = None
+    valid_range: tuple[float, float] | None = None
 
     def __post_init__(self):
         for name in ("a_rel", "b_rel"):
@@ -91,11 +126,14 @@ class ForceVelocityParameters:
         if self.eccentric_asymptote is not None:
             object.__setattr__(self, "eccentric_asymptote",
                                _finite("eccentric_asymptote", self.eccentric_asymptote, None))
+        object.__setattr__(self, "valid_range", _valid_range(self.valid_range, "V/VLo", positive=False))
 
     def to_dict(self) -> dict:
-        """``{"kind": "parametric", "a_rel": …, "b_rel": …, "eccentric_asymptote": … or None}``."""
+        """``{"kind": "parametric", "a_rel": …, "b_rel": …, "eccentric_asymptote": … or None,
+        "valid_range": [v_min, v_max] or None}``."""
         return {"kind": "parametric", "a_rel": self.a_rel, "b_rel": self.b_rel,
-                "eccentric_asymptote": self.eccentric_asymptote}
+                "eccentric_asymptote": self.eccentric_asymptote,
+                "valid_range": _range_dict(self.valid_range)}
 
 
 @dataclass(frozen=True, eq=False)

@@ -8,13 +8,19 @@ dimensional value is SI (m, N, m/s); the dict carries the unit in the key (``lo_
 Dict layout (``schema_version`` 1)::
 
     {"schema_version": 1, "kind": "fit", "source": ...,
-     "force_length": {k1, k2, k3, lo_mm, f0_n, rms, rms_n, r2, n, status, active_bounds, ...} | null,
-     "force_velocity": {a_rel, b_rel, a_n, b_mm_s, f0_n, v0_mm_s, rms, rms_n, r2, n, status,
-                        active_bounds, algebraic, refined, eccentric, ...} | null,
+     "force_length": {k1, k2, k3, lo_mm, f0_n, length_range_mm, length_range, rms, rms_n, r2, n,
+                      status, active_bounds, ...} | null,
+     "force_velocity": {a_rel, b_rel, a_n, b_mm_s, f0_n, v0_mm_s, velocity_range_mm_s, velocity_range,
+                        rms, rms_n, r2, n, status, active_bounds, algebraic, refined, eccentric, ...} | null,
      "activation": {"maximal": x, "levels": [{"activation": x, "force_length": ..., "force_velocity": ...}]} | null,
      "notes": [...]}
 
 ``rms`` is the residual RMS of the normalized force (F/FLo) and ``rms_n`` the same in newtons.
+``length_range`` is the measured length range normalized, ``[L_min/Lo, L_max/Lo]``, and
+``velocity_range`` the measured concentric velocity range, ``[V_min/VLo, V_max/VLo]`` (VLo the given
+VLo, else the fitted V0): the range over which the fitted curve rests on data. Both are derived from
+the dimensional ranges on reading (older files without them read the same), and are null when the
+scale is undefined.
 """
 
 from __future__ import annotations
@@ -45,6 +51,19 @@ def _float(value) -> float:
 
 def _scaled(value, factor):
     return None if value is None else _num(value * factor)
+
+
+def _normalized_range(low: float, high: float, scale: float | None) -> tuple[float, float] | None:
+    """``(low/scale, high/scale)``, or None when any of them is missing, not finite or ``scale <= 0``."""
+    if scale is None or not (math.isfinite(scale) and scale > 0):
+        return None
+    if not (math.isfinite(low) and math.isfinite(high)):
+        return None
+    return low / scale, high / scale
+
+
+def _range_list(value) -> list | None:
+    return None if value is None else [_num(value[0]), _num(value[1])]
 
 
 @dataclass(frozen=True)
@@ -196,12 +215,21 @@ class ForceLengthFit:
     activation: float | None = None
     notes: tuple = ()
 
+    @property
+    def length_range(self) -> tuple[float, float] | None:
+        """Measured length range normalized, ``(L_min/Lo, L_max/Lo)`` [L/Lo]; None without a finite Lo.
+
+        The fitted eq (1) curve rests on data only there; outside it, it is an extrapolation.
+        """
+        return _normalized_range(self.length_min_m, self.length_max_m, self.lo_m)
+
     def to_dict(self) -> dict:
         out = {"law": "force_length", "k1": _num(self.k1), "k2": _num(self.k2), "k3": _num(self.k3),
                "lo_mm": _scaled(self.lo_m, MM), "f0_n": _num(self.f0_n),
                "lo_source": self.lo_source, "f0_source": self.f0_source,
                "l_peak": _num(self.l_peak), "f_peak": _num(self.f_peak),
-               "length_range_mm": [_scaled(self.length_min_m, MM), _scaled(self.length_max_m, MM)]}
+               "length_range_mm": [_scaled(self.length_min_m, MM), _scaled(self.length_max_m, MM)],
+               "length_range": _range_list(self.length_range)}
         out.update(self.quality.to_dict())
         out.update({"status": self.status, "solver": self.solver,
                     "active_bounds": [b.to_dict() for b in self.active_bounds],
@@ -363,6 +391,16 @@ class ForceVelocityFit:
     def active_bounds(self) -> tuple:
         return self.refined.active_bounds
 
+    @property
+    def velocity_range(self) -> tuple[float, float] | None:
+        """Measured concentric velocity range normalized, ``(V_min/VLo, V_max/VLo)`` [V/VLo].
+
+        VLo is the given VLo, else the fitted unloaded velocity V0 (the scale of ``b_rel``). None when
+        that scale is not a finite positive number.
+        """
+        scale = self.v_lo_m_s if self.v_lo_m_s is not None else self.refined.v0_m_s
+        return _normalized_range(self.velocity_min_m_s, self.velocity_max_m_s, scale)
+
     def to_dict(self) -> dict:
         r = self.refined
         out = {"law": "force_velocity", "a_rel": _num(r.a_rel), "b_rel": _num(r.b_rel),
@@ -371,7 +409,8 @@ class ForceVelocityFit:
                "f0_source": self.f0_source,
                "b_rel_reference": "v0" if self.v_lo_m_s is None else "v_lo",
                "b_rel_equals_a_rel": bool(self.b_rel_equals_a_rel),
-               "velocity_range_mm_s": [_scaled(self.velocity_min_m_s, MM), _scaled(self.velocity_max_m_s, MM)]}
+               "velocity_range_mm_s": [_scaled(self.velocity_min_m_s, MM), _scaled(self.velocity_max_m_s, MM)],
+               "velocity_range": _range_list(self.velocity_range)}
         out.update(self.quality.to_dict())
         out.update({"status": self.status, "active_bounds": [b.to_dict() for b in r.active_bounds],
                     "algebraic": self.algebraic.to_dict(), "refined": r.to_dict(),

@@ -3,7 +3,9 @@
 - :func:`force_length_figure`: in the manner of Klute et al. (2002) Fig. 2 — the Table 1 curves,
   each drawn only over the length range it is valid for (footnotes 1–4) and labelled; the band they
   form; the operating range; the candidate's measured points and curve, with the stretches outside
-  the band and any parameter outside eq (3a)–(3c) marked in red.
+  the band and any parameter outside eq (3a)–(3c) marked in red. A fitted curve with a valid range
+  (the lengths measured) is drawn solid there and thin and dashed outside it, where it is an
+  extrapolation the comparator does not judge — as the Table 1 rows are.
 - :func:`force_velocity_figure`: in the manner of Fig. 3 — concentric and eccentric sides, the
   Table 2 curves and their band, the literature range of eccentric asymptotes (1.2–1.8 FLo) and the
   envelope's 1.3; below it the power ``P = F·V`` with the peak power and the velocity it occurs at.
@@ -156,6 +158,38 @@ def _outside_band(x: np.ndarray, f: np.ndarray, band) -> np.ndarray:
     return np.where(outside, f, np.nan)
 
 
+def _split_at_valid_range(x: np.ndarray, y: np.ndarray, valid, eccentric_inside: bool = False):
+    """``(y inside, y outside)`` of a parametric curve with a ``valid`` range, nan elsewhere.
+
+    Both keep the boundary points so the solid and dashed pieces join. Without a valid range
+    everything is inside. With ``eccentric_inside`` (force-velocity), ``x < 0`` counts as inside
+    when the valid range starts at ``v <= 0``: the valid range is concentric, the eccentric branch is
+    judged by its asymptote.
+    """
+    if valid is None:
+        return y, np.full_like(y, np.nan)
+    lo, hi = valid
+    inside = (x >= lo) & (x <= hi)
+    if eccentric_inside and lo <= 0:
+        inside |= x < 0
+    outside = ~inside
+    joined = outside | np.concatenate([outside[1:], [False]]) | np.concatenate([[False], outside[:-1]])
+    return np.where(inside, y, np.nan), np.where(joined, y, np.nan)
+
+
+def _plot_candidate(ax, x, y, valid, label: str, lw: float = 2.0, eccentric_inside: bool = False):
+    """Draw a candidate curve: solid over its valid range, thin and dashed outside it.
+
+    Returns the inside part (the stretch the comparator judged), for the red overlay.
+    """
+    y_in, y_out = _split_at_valid_range(x, y, valid, eccentric_inside)
+    ax.plot(x, y_in, color=CANDIDATE, lw=lw, zorder=5, label=label)
+    if np.isfinite(y_out).any():
+        ax.plot(x, y_out, color=CANDIDATE, lw=0.9, ls="--", zorder=4,
+                label="candidate outside its fitted range (extrapolated, not judged)" if label else None)
+    return y_in
+
+
 def _candidate_fl(part, x: np.ndarray) -> np.ndarray:
     if isinstance(part, ForceLengthParameters):
         return force_length(x, part.k1, part.k2, part.k3)
@@ -229,11 +263,14 @@ def force_length_figure(assessment: Assessment, *, literature_rows=None) -> Figu
                 label = f"candidate, sampled ({part.x.size} samples)"
             y = _candidate_fl(part, x)
             curve_values.append(y)
-            ax.plot(x, y, color=CANDIDATE, lw=2.0, zorder=5, label=label)
+            valid = part.valid_range if isinstance(part, ForceLengthParameters) else None
+            if valid is not None:
+                label += f", fitted over {valid[0]:.3g}–{valid[1]:.3g} L/Lo"
+            judged = _plot_candidate(ax, x, y, valid, label)
             if isinstance(part, SampledCurve):
                 ax.plot(part.x, part.f, "o", ms=3, color=CANDIDATE, zorder=6)
             if band is not None:
-                red = _outside_band(x, y, band)
+                red = _outside_band(x, judged, band)
                 if np.isfinite(red).any():
                     ax.plot(x, red, color=VIOLATION, lw=3.2, zorder=6, solid_capstyle="butt",
                             label="candidate outside the band")
@@ -356,6 +393,9 @@ def force_velocity_figure(assessment: Assessment, *, literature_rows=None) -> Fi
                          or assessment.candidate.force_velocity_samples is part
                          else f"candidate, sampled ({part.x.size} samples)")
             y = _candidate_fv(part, x, asymptote)
+            valid = part.valid_range if isinstance(part, ForceVelocityParameters) else None
+            if valid is not None:
+                label += f", fitted over {valid[0]:.3g}–{valid[1]:.3g} VLo"
             curve_values.append(y)
             if hill_reference is not None:
                 v_fit = np.linspace(0.0, vmax, 300)
@@ -364,16 +404,16 @@ def force_velocity_figure(assessment: Assessment, *, literature_rows=None) -> Fi
                 ax.plot(v_fit, f_fit, color=CANDIDATE, lw=1.0, ls=(0, (4, 2)), zorder=4,
                         label=f"Hill fit, eq (2): a/FLo = {hill_reference.a_rel:.3g}, "
                               f"b/VLo = {hill_reference.b_rel:.3g} (VLo of the fit)")
-            ax.plot(x, y, color=CANDIDATE, lw=2.0, zorder=5, label=label)
+            judged = _plot_candidate(ax, x, y, valid, label, eccentric_inside=True)
             if isinstance(part, SampledCurve):
                 ax.plot(part.x, part.f, "o", ms=3, color=CANDIDATE, zorder=6)
             if band is not None:
-                red = _outside_band(x, y, band)
+                red = _outside_band(x, judged, band)
                 if np.isfinite(red).any():
                     ax.plot(x, red, color=VIOLATION, lw=3.2, zorder=6, solid_capstyle="butt",
                             label="candidate outside the band")
             conc = x >= 0
-            axp.plot(x[conc], (y * x)[conc], color=CANDIDATE, lw=2.0, zorder=5, label="candidate power P = F·V")
+            _plot_candidate(axp, x[conc], (y * x)[conc], valid, "candidate power P = F·V")
             if peak is not None:
                 axp.plot([peak.v_rel], [peak.p_rel], "o", ms=6, mfc=CANDIDATE, mec="black", zorder=7)
                 dims = ""

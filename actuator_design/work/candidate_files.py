@@ -13,6 +13,13 @@ Either part tables or flat keys::
     a_rel = 0.25
     b_rel = 0.25
     eccentric_asymptote = 1.5          # optional
+    valid_range = [0.0, 0.6]           # optional, V/VLo
+
+``valid_range = [min, max]`` (optional, in either part table) states the normalized lengths
+(L/Lo) or velocities (V/VLo) the constants rest on, e.g. the range a bench test covered; the
+comparator then judges the band and sanity criteria only over its intersection with the operating
+range and reports the coverage, as for sampled curves. Without it the curve is judged over the whole
+operating range.
 
 A part table may instead point at a CSV of samples, relative to the file: ``samples = "fl.csv"``;
 ``lo_mm``, ``f0_n``, ``v0_mm_s`` at top level give the scales of dimensional samples. A part whose
@@ -23,7 +30,11 @@ Fit results (JSON)
 The document written by ``actuator-design fit`` (``"kind": "fit"`` or a ``schema_version``) is
 recognized by its ``force_length`` / ``force_velocity`` objects; ``k1, k2, k3`` / ``a_rel, b_rel``
 are read from them and the eccentric asymptote from ``force_velocity.eccentric.asymptote`` (or
-``eccentric_asymptote``); the other keys (``lo_mm``, ``rms``, ``status`` …) are kept as scales or
+``eccentric_asymptote``). The range the fit rests on becomes the part's valid range: force-length
+``length_range`` ``[L_min/Lo, L_max/Lo]`` (or, in files written before it existed,
+``length_range_mm`` / ``lo_mm``), force-velocity ``[0, V_max/VLo]`` from ``velocity_range`` (or
+``velocity_range_mm_s`` over ``v_lo_mm_s``, else ``v0_mm_s``), ``v = 0`` being anchored by the
+normalization ``f(0) = 1``. The other keys (``lo_mm``, ``rms``, ``status`` …) are kept as scales or
 ignored.
 
 Samples (CSV)
@@ -63,7 +74,8 @@ SCALE_KEYS = ("lo_mm", "f0_n", "v0_mm_s")
 _SCALE_ALIASES = {"lo_mm": "lo_mm", "l0_mm": "lo_mm", "f0_n": "f0_n", "flo_n": "f0_n",
                   "v0_mm_s": "v0_mm_s", "vlo_mm_s": "v0_mm_s"}
 _PART_KEYS = {FORCE_LENGTH: ("k1", "k2", "k3"), FORCE_VELOCITY: ("a_rel", "b_rel")}
-_OPTIONAL = {FORCE_LENGTH: ("samples",), FORCE_VELOCITY: ("samples", "eccentric_asymptote")}
+_OPTIONAL = {FORCE_LENGTH: ("samples", "valid_range"),
+             FORCE_VELOCITY: ("samples", "eccentric_asymptote", "valid_range")}
 _TOP_KEYS = {"name", "description", "force_length", "force_velocity", "eccentric_asymptote",
              *SCALE_KEYS, "k1", "k2", "k3", "a_rel", "b_rel"}
 
@@ -288,13 +300,67 @@ def _part_from_table(part: str, table: Mapping, source, base: Path, scales, stri
         raise ValidationError(f"[{part}] is missing {', '.join(missing)}; give all of {', '.join(keys)}",
                               source=source, where=part)
     values = {k: _number(table[k], f"{part}.{k}", source) for k in keys}
+    valid = _valid_range(table.get("valid_range"), part, source)
     if part == FORCE_LENGTH:
-        return ForceLengthParameters(**values)
+        return ForceLengthParameters(**values, valid_range=valid)
     ecc = table.get("eccentric_asymptote")
     if isinstance(ecc, Mapping):
         ecc = ecc.get("asymptote")
     return ForceVelocityParameters(**values, eccentric_asymptote=None if ecc is None else
-                                   _number(ecc, f"{part}.eccentric_asymptote", source))
+                                   _number(ecc, f"{part}.eccentric_asymptote", source), valid_range=valid)
+
+
+def _valid_range(value, part: str, source) -> tuple[float, float] | None:
+    """A part's ``valid_range = [min, max]`` (L/Lo or V/VLo), checked; None when absent.
+
+    Raises
+    ------
+    ValidationError
+        Not a pair of finite numbers, ``min >= max``, or a non-positive length.
+    """
+    if value is None:
+        return None
+    where = f"{part}.valid_range"
+    axis = "L/Lo" if part == FORCE_LENGTH else "V/VLo"
+    if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ValidationError(f"valid_range = {value!r} is not a pair; write valid_range = [min, max] in "
+                              f"{axis}", source=source, where=where)
+    low, high = (_number(v, where, source) for v in value)
+    if not low < high:
+        raise ValidationError(f"valid_range = [{low:g}, {high:g}] is empty; give [min, max] with min < max",
+                              source=source, where=where)
+    if part == FORCE_LENGTH and low <= 0:
+        raise ValidationError(f"valid_range = [{low:g}, {high:g}] starts at a non-positive length; give "
+                              "normalized lengths L/Lo > 0", source=source, where=where)
+    return low, high
+
+
+def _finite_pair(value, scale=None) -> tuple[float, float] | None:
+    """``value`` as two finite floats (divided by a finite positive ``scale``), or None."""
+    if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__") or len(value) != 2:
+        return None
+    if any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value):
+        return None
+    low, high = (float(v) for v in value)
+    if scale is not None:
+        if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not (math.isfinite(scale) and scale > 0):
+            return None
+        low, high = low / scale, high / scale
+    return (low, high) if math.isfinite(low) and math.isfinite(high) and low < high else None
+
+
+def _fit_valid_range(part: str, table: Mapping) -> tuple[float, float] | None:
+    """The normalized range a fit result's part rests on (see the module docstring); None if unknown."""
+    if part == FORCE_LENGTH:
+        measured = _finite_pair(table.get("length_range"))
+        if measured is None and "length_range" not in table:
+            measured = _finite_pair(table.get("length_range_mm"), table.get("lo_mm"))
+        return measured if measured is not None and measured[0] > 0 else None
+    measured = _finite_pair(table.get("velocity_range"))
+    if measured is None and "velocity_range" not in table:
+        scale = table.get("v_lo_mm_s") if table.get("v_lo_mm_s") is not None else table.get("v0_mm_s")
+        measured = _finite_pair(table.get("velocity_range_mm_s"), scale)
+    return (0.0, measured[1]) if measured is not None and measured[1] > 0 else None
 
 
 def candidate_from_mapping(doc: Mapping, *, source, name: str, base: Path = Path("."),
@@ -325,8 +391,11 @@ def candidate_from_mapping(doc: Mapping, *, source, name: str, base: Path = Path
         if table is None:
             continue
         if is_fit and isinstance(table, Mapping):
+            valid = _fit_valid_range(part, table)
             table = {k: v for k, v in table.items() if k in _PART_KEYS[part] or k == "eccentric"
                      or k == "eccentric_asymptote"}
+            if valid is not None:
+                table["valid_range"] = list(valid)
             if "eccentric" in table:
                 ecc = table.pop("eccentric")
                 if ecc is not None and table.get("eccentric_asymptote") is None:

@@ -10,7 +10,10 @@ For every point of the candidate on the operating range (see :mod:`.curves`) the
 - the RMS excursion (length-weighted);
 - ``outside``: the intervals where the excursion exceeds the tolerance, each with its largest
   excursion and edge row (e.g. a simulator that overestimates force at short lengths);
-- the coverage: for sampled curves, the fraction of the operating range the samples span.
+- the coverage: for sampled curves, the fraction of the operating range the samples span; for a
+  parametric part with a valid range (a fit, which rests on data only over the measured range), the
+  fraction its valid range spans. Such a curve is judged only there, like a Table 1 row, and the
+  same ``min_coverage`` rule applies to both.
 
 Pass rule: the largest excursion is at most ``tolerance`` (default 0.02 FLo, the printing precision
 of the band; see :class:`~actuator_design.work.compare.settings.CompareSettings`). The margin is
@@ -61,12 +64,14 @@ def band_criteria(part: str, curve: CurveOnRange, band, tolerance: float,
     tolerance : float
         Admissible excursion [FLo].
     min_coverage : float
-        Coverage below which a sampled curve's band check is "not assessed".
+        Coverage below which the band check of a sampled curve, or of a parametric part with a
+        valid range, is "not assessed".
 
     Returns
     -------
     tuple of Criterion
-        ``<part>.band.excursion``, and for sampled curves ``<part>.band.coverage``.
+        ``<part>.band.excursion``, and for sampled curves and parametric parts with a valid range
+        ``<part>.band.coverage``.
     """
     axis = _AXIS[part]
     name = f"{part}.band.excursion"
@@ -78,7 +83,7 @@ def band_criteria(part: str, curve: CurveOnRange, band, tolerance: float,
                              f"{part.replace('_', '-')} band: the curve is undefined on the range "
                              "(b_rel <= 0 puts the Hill law's pole at v = -b_rel)", part, "FLo"))
     elif curve.covered is None or not supported.any():
-        why = "the samples do not reach the operating range" if curve.covered is None \
+        why = _not_reached(curve) if curve.covered is None \
             else "the envelope's rows give no band where the curve lies"
         out.append(Criterion(name, None, None, tolerance, None, None,
                              f"{part.replace('_', '-')} band: not assessed ({why})", part, "FLo"))
@@ -129,26 +134,50 @@ def band_criteria(part: str, curve: CurveOnRange, band, tolerance: float,
                    "band_rows": list(band.row_ids)}
         out.append(Criterion(name, passed, worst, tolerance, margin, where, message, part, "FLo",
                              quality(passed, margin, FORCE_SCALE), details))
-    if curve.sampled:
+    if curve.partial:
         out.append(coverage_criterion(part, curve, min_coverage))
     return tuple(out)
 
 
+def _not_reached(curve: CurveOnRange) -> str:
+    """Why a curve has no point on the operating range."""
+    if curve.sampled:
+        return "the samples do not reach the operating range"
+    lo, hi = curve.range
+    return (f"{curve.extent} does not reach the operating range {lo:g}–{hi:g}; the fitted law is not "
+            "judged where no data were measured")
+
+
 def coverage_criterion(part: str, curve: CurveOnRange, min_coverage: float) -> Criterion:
-    """``<part>.band.coverage``: do the samples span enough of the operating range?
+    """``<part>.band.coverage``: do the samples (or the valid range of a fitted law) span enough of
+    the operating range?
 
     Passed when the coverage is at least ``min_coverage``; otherwise *not assessed* (the curve may
-    leave the band where there are no samples), never failed.
+    leave the band where there are no data), never failed.
     """
     cov = curve.coverage
     lo, hi = curve.range
     span = f"{curve.covered[0]:.3g}–{curve.covered[1]:.3g}" if curve.covered else "none"
     ok = cov >= min_coverage - 1e-12
     axis = _AXIS[part]
-    message = (f"samples span {span} {axis}, {100 * cov:.0f}% of the operating range {lo:g}–{hi:g}"
-               + ("" if ok else f" (need {100 * min_coverage:.0f}%): band not assessed outside it; "
-                  "extend the test or lower --min-coverage"))
+    if curve.sampled:
+        message = (f"samples span {span} {axis}, {100 * cov:.0f}% of the operating range {lo:g}–{hi:g}"
+                   + ("" if ok else f" (need {100 * min_coverage:.0f}%): band not assessed outside it; "
+                      "extend the test or lower --min-coverage"))
+    else:
+        valid = f"{curve.valid_range[0]:.3g}–{curve.valid_range[1]:.3g}"
+        if curve.covered is None:
+            covers = f"the fit's valid range {valid} {axis} lies outside the operating range"
+        else:
+            covers = f"the fit covers {'' if ok else 'only '}{span} {axis}"
+            if span != valid:
+                covers += f" (its valid range is {valid})"
+        message = (f"{covers}, {100 * cov:.0f}% of the operating range {lo:g}–{hi:g}"
+                   + ("; the band is judged there only" if ok else
+                      f" (need {100 * min_coverage:.0f}%): band not assessed outside it; measuring over "
+                      f"{lo:g}–{hi:g} {axis} would let it be judged (or lower --min-coverage)"))
     return Criterion(f"{part}.band.coverage", True if ok else None, cov, min_coverage,
                      cov - min_coverage, f"{axis} {span}", message, part, "fraction of range",
                      1.0 if ok else 0.0, {"covered": list(curve.covered) if curve.covered else None,
-                                          "range": [lo, hi]})
+                                          "range": [lo, hi],
+                                          "valid_range": list(curve.valid_range) if curve.valid_range else None})

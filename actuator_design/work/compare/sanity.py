@@ -1,6 +1,10 @@
 """Physical sanity on the operating range: no negative force, force-velocity decreasing with
 shortening velocity, force-length maximum inside or near the length range.
 
+The non-negativity and monotonicity rules are judged on the curve's points on the operating range
+(:mod:`.curves`): for a sampled curve its samples, for a parametric part with a valid range (a fit)
+the intersection of that range with the operating range, never an extrapolation.
+
 Rules (``tol`` is the force tolerance of :class:`CompareSettings`, default 0.02 FLo):
 
 - ``<part>.sanity.non_negative``: the smallest force on the assessed range is ``>= -tol``;
@@ -12,7 +16,9 @@ Rules (``tol`` is the force tolerance of :class:`CompareSettings`, default 0.02 
   ``−k2/(2 k1)`` lies in ``[l_min − m, l_max + m]`` (``m`` = ``peak_margin``, default 0.1 L/Lo);
   margin: distance to the nearer end [L/Lo]. For samples, the largest sample must lie in that
   window; a largest sample at the end of the data inside the window means the peak was not
-  reached: not assessed.
+  reached: not assessed. The vertex of eq (1) is a property of the constants, like the eq (3)
+  bounds, and is judged whatever the valid range; when it lies outside the valid range the message
+  says it is extrapolated.
 """
 
 from __future__ import annotations
@@ -44,9 +50,17 @@ def _undefined(name: str, part: str, unit: str, what: str) -> Criterion:
                      f"{what}: the Hill law is undefined on the range (b_rel <= 0)", part, unit)
 
 
-def _not_covered(name: str, part: str, unit: str, what: str) -> Criterion:
+def _not_covered(name: str, part: str, unit: str, what: str, curve: CurveOnRange) -> Criterion:
     return Criterion(name, None, None, None, None, None,
-                     f"{what}: not assessed (the samples do not reach the operating range)", part, unit)
+                     f"{what}: not assessed ({curve.extent} {'do' if curve.sampled else 'does'} not reach "
+                     "the operating range)", part, unit)
+
+
+def _on_valid_range(curve: CurveOnRange) -> str:
+    """Message suffix naming the assessed interval of a curve restricted to a valid range."""
+    if curve.valid_range is None or curve.covered is None:
+        return ""
+    return f", judged over {curve.covered[0]:.3g}–{curve.covered[1]:.3g} only ({curve.extent})"
 
 
 def non_negative(part: str, curve: CurveOnRange, tol: float) -> Criterion:
@@ -55,7 +69,7 @@ def non_negative(part: str, curve: CurveOnRange, tol: float) -> Criterion:
     if not curve.defined:
         return _undefined(name, part, "FLo", what)
     if curve.covered is None:
-        return _not_covered(name, part, "FLo", what)
+        return _not_covered(name, part, "FLo", what, curve)
     i = int(np.argmin(curve.f))
     fmin = float(curve.f[i])
     margin = fmin + tol
@@ -64,6 +78,7 @@ def non_negative(part: str, curve: CurveOnRange, tol: float) -> Criterion:
     message = (f"{what} is {'not negative' if fmin >= 0 else 'at least ' + format(fmin, '.3g')} "
                f"(min {fmin:.3g} FLo at {where}, tolerance {tol:g})" if passed else
                f"{what} is negative: {fmin:.3g} FLo at {where} (must be >= 0 within {tol:g} FLo)")
+    message += _on_valid_range(curve)
     return Criterion(name, passed, fmin, 0.0, margin, where, message, part, "FLo",
                      quality(passed, margin, FORCE_SCALE), {"tolerance": tol})
 
@@ -75,7 +90,7 @@ def decreasing(curve: CurveOnRange, tol: float) -> Criterion:
     if not curve.defined:
         return _undefined(name, part, "FLo", what)
     if curve.covered is None:
-        return _not_covered(name, part, "FLo", what)
+        return _not_covered(name, part, "FLo", what, curve)
     rise, j = largest_rise(curve.f)
     margin = tol - rise
     passed = margin >= 0
@@ -84,6 +99,7 @@ def decreasing(curve: CurveOnRange, tol: float) -> Criterion:
                if passed else
                f"force rises by {rise:.3g} FLo with shortening velocity, up to {where} "
                f"(must decrease, tolerance {tol:g} FLo)")
+    message += _on_valid_range(curve)
     return Criterion(name, passed, rise, tol, margin, where, message, part, "FLo",
                      quality(passed, margin, FORCE_SCALE), {})
 
@@ -117,5 +133,10 @@ def peak(part_obj, curve: CurveOnRange, length_range, peak_margin: float) -> Cri
     message = (f"force-length maximum {f_peak:.3g} FLo at {where}, inside {lo:.3g}–{hi:.3g}" if passed else
                f"force-length maximum is at {where}, outside {lo:.3g}–{hi:.3g} "
                f"(range {length_range[0]:g}–{length_range[1]:g} ± {peak_margin:g})")
+    details = {"f_peak": f_peak}
+    valid = getattr(part_obj, "valid_range", None)
+    if valid is not None and not valid[0] <= l_peak <= valid[1]:
+        message += f"; extrapolated beyond the valid range {valid[0]:.3g}–{valid[1]:.3g}"
+        details["extrapolated"] = True
     return Criterion(name, passed, l_peak, window, margin, where, message, part, "L/Lo",
-                     quality(passed, margin, LENGTH_SCALE), {"f_peak": f_peak})
+                     quality(passed, margin, LENGTH_SCALE), details)

@@ -7,6 +7,10 @@ Which criteria apply
   derived from Table 1 rows only (``--rows t1-…``) therefore checks force-length alone.
 - A part the candidate lacks yields its criteria as *not assessed*; the verdict is then at best
   ``incomplete``, never ``pass``.
+- A parametric part with a ``valid_range`` (a fit: the measured lengths or velocities) has its
+  band and sanity criteria judged only over that range's intersection with the operating range,
+  with its coverage reported and the ``min_coverage`` rule of sampled curves; its parameter
+  criteria judge the constants as before. Without a valid range it is judged on the whole range.
 - Parameter bounds apply to parametric parts. A sampled curve has no eq (1)/(2) constants; it is
   judged by the band and sanity criteria (fit it with ``actuator-design fit`` to check eq 3 too).
 - A candidate with measured force-velocity samples (``Candidate.force_velocity_samples``, bench
@@ -15,7 +19,7 @@ Which criteria apply
   parameter criteria are *not assessed* (the bounds cannot be checked), not left out.
 
 Criteria, in this order: ``force_length.parameter.k1|k2|k3``, ``force_length.band.excursion``
-(``.coverage`` for samples), ``force_length.sanity.non_negative``, ``force_length.sanity.peak``,
+(``.coverage`` for samples and valid ranges), ``force_length.sanity.non_negative``, ``force_length.sanity.peak``,
 ``force_velocity.parameter.a_rel|b_rel``, ``force_velocity.band.excursion`` (``.coverage``),
 ``force_velocity.sanity.non_negative``, ``force_velocity.sanity.decreasing``,
 ``eccentric.rise`` (samples), ``eccentric.asymptote``. Verdict and the 0–100 ranking score are

@@ -26,8 +26,9 @@ class CompareSettings:
         (default 0.02). Table 1 prints k1–k3 to 0.01, which moves eq (1) by up to
         0.005 (l² + l + 1) ≈ 0.018 FLo at l = 1.2; the band edges are not known better than that.
     min_coverage : float
-        Fraction of the operating range that sampled curves must cover for the band criteria to be
-        assessed (default 0.9); below it the coverage criterion is "not assessed".
+        Fraction of the operating range that sampled curves, and parametric parts with a valid range
+        (fits), must cover for the band criteria to be assessed (default 0.9); below it the
+        coverage criterion is "not assessed".
     peak_margin : float
         How far outside the length range the force-length maximum may lie [L/Lo] (default 0.1; the
         Table 1 curves peak at 0.99–1.08).
