@@ -3,6 +3,9 @@
 Rig files spell units in many ways: ``mm``, ``(mm)``, ``[mN]``, ``kPa``, ``°C``, ``mm/s``, ``V``,
 ``sq. mm``, ``µm``. :func:`parse_unit` normalizes such a spelling and parses it with one lazily created
 :class:`pint.UnitRegistry`; :func:`to_si` converts an array of values to the SI unit of its dimension.
+The common bench units (``mm``, ``N``, ``mm/s``, ``kPa``, ...: decimal multiples of an SI unit, see
+:data:`SCALED_UNITS`) are parsed from a table into a :class:`ScaledUnit` instead: importing pint and
+building its registry takes about half a second, longer than streaming a million-row table.
 A missing, unknown, ambiguous or wrongly dimensioned unit raises :class:`~actuator_design.errors.UnitError`
 naming the column; no unit is ever guessed.
 """
@@ -11,6 +14,7 @@ from __future__ import annotations
 
 import functools
 import re
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,6 +42,45 @@ _REPLACEMENTS = (
     (re.compile(r"\bsq\.?\s*(\w+)"), r"\1**2"),
     (re.compile(r"\bcu\.?\s*(\w+)"), r"\1**3"),
 )
+
+
+#: Normalized spelling -> (SI unit, exact factor to it) for the usual bench units; pint is not needed
+#: for these (tests check every entry against pint). Any other spelling goes to pint.
+SCALED_UNITS = {
+    "s": ("s", 1.0), "ms": ("s", 1e-3), "us": ("s", 1e-6), "min": ("s", 60.0),
+    "m": ("m", 1.0), "cm": ("m", 1e-2), "mm": ("m", 1e-3), "um": ("m", 1e-6),
+    "N": ("N", 1.0), "kN": ("N", 1e3), "mN": ("N", 1e-3), "uN": ("N", 1e-6),
+    "m/s": ("m/s", 1.0), "cm/s": ("m/s", 1e-2), "mm/s": ("m/s", 1e-3), "um/s": ("m/s", 1e-6),
+    "Pa": ("Pa", 1.0), "kPa": ("Pa", 1e3), "MPa": ("Pa", 1e6), "bar": ("Pa", 1e5), "mbar": ("Pa", 1e2),
+    "V": ("V", 1.0), "mV": ("V", 1e-3), "A": ("A", 1.0), "mA": ("A", 1e-3),
+}
+
+
+@dataclass(frozen=True)
+class ScaledUnit:
+    """A unit from :data:`SCALED_UNITS`: an exact multiple ``factor`` of the SI unit ``si_unit``.
+
+    Accepted wherever a :class:`pint.Unit` from :func:`parse_unit` is (``format(unit, "~")`` gives
+    its spelling); :meth:`pint_unit` gives the pint equivalent where pint is needed after all.
+    """
+
+    text: str
+    si_unit: str
+    factor: float
+
+    def pint_unit(self):
+        """The same unit parsed by pint."""
+        return registry().parse_units(self.text)
+
+    def __format__(self, spec: str) -> str:
+        return self.text
+
+    def __str__(self) -> str:
+        return self.text
+
+
+def _pint(unit):
+    return unit.pint_unit() if isinstance(unit, ScaledUnit) else unit
 
 
 @functools.lru_cache(maxsize=1)
@@ -72,7 +115,7 @@ def normalize_unit_text(text: str | None) -> str:
 
 
 def parse_unit(text: str | None, *, column: str, source=None):
-    """Parse a unit string into a :class:`pint.Unit`.
+    """Parse a unit string into a :class:`ScaledUnit` or a :class:`pint.Unit`.
 
     Parameters
     ----------
@@ -85,7 +128,8 @@ def parse_unit(text: str | None, *, column: str, source=None):
 
     Returns
     -------
-    pint.Unit
+    ScaledUnit or pint.Unit
+        A :class:`ScaledUnit` for the spellings in :data:`SCALED_UNITS`, else the pint unit.
 
     Raises
     ------
@@ -100,6 +144,8 @@ def parse_unit(text: str | None, *, column: str, source=None):
     if unit.lower() in _AMBIGUOUS:
         raise UnitError(f"column '{column}': unit {_AMBIGUOUS[unit.lower()]}", source=source,
                         where=f"column '{column}'")
+    if unit in SCALED_UNITS:
+        return ScaledUnit(unit, *SCALED_UNITS[unit])
     try:
         parsed = registry().parse_units(unit)
     except Exception as exc:  # pint raises several unrelated types for malformed text
@@ -114,7 +160,7 @@ def si_unit_for(unit) -> str:
 
     Parameters
     ----------
-    unit : pint.Unit
+    unit : ScaledUnit or pint.Unit
 
     Returns
     -------
@@ -122,6 +168,8 @@ def si_unit_for(unit) -> str:
         For example ``"m"`` for mm, ``"N"`` for mN, ``"Pa"`` for psi, ``"K"`` for degC; for any other
         dimension the unit's SI base-unit expression.
     """
+    if isinstance(unit, ScaledUnit):
+        return unit.si_unit
     ureg = registry()
     dims = ureg.Quantity(1, unit).dimensionality
     for candidate in SI_UNITS:
@@ -135,13 +183,17 @@ def check_dimension(unit, expected_si: str, *, column: str, source=None) -> None
 
     Parameters
     ----------
-    unit : pint.Unit
+    unit : ScaledUnit or pint.Unit
         Parsed unit of the column.
     expected_si : str
         SI unit the tidy column is stored in (``"m"``, ``"N"``, ``"s"``, ``"m/s"``).
     column, source
         Named in the message.
     """
+    if isinstance(unit, ScaledUnit):
+        if unit.si_unit == expected_si:
+            return
+        unit = unit.pint_unit()
     ureg = registry()
     if ureg.Quantity(1, unit).dimensionality != ureg.Quantity(1, expected_si).dimensionality:
         raise UnitError(f"column '{column}' has unit '{unit:~}' of dimension "
@@ -156,7 +208,7 @@ def to_si(values, unit, si_unit: str) -> np.ndarray:
     Parameters
     ----------
     values : array_like of float
-    unit : pint.Unit
+    unit : ScaledUnit or pint.Unit
         Unit of ``values``.
     si_unit : str
         Target unit of the same dimension (see :func:`si_unit_for`).
@@ -165,8 +217,11 @@ def to_si(values, unit, si_unit: str) -> np.ndarray:
     -------
     numpy.ndarray of float64
     """
-    ureg = registry()
     array = np.asarray(values, dtype=np.float64)
+    if isinstance(unit, ScaledUnit) and unit.si_unit == si_unit:
+        return array if unit.factor == 1.0 else array * unit.factor
+    unit = _pint(unit)
+    ureg = registry()
     if unit == ureg.parse_units(si_unit):
         return array
     return np.asarray(ureg.Quantity(array, unit).to(si_unit).magnitude, dtype=np.float64)
@@ -177,4 +232,4 @@ def dimension_name(unit) -> str:
     names = {"s": "time", "m": "length", "N": "force", "m/s": "velocity", "Pa": "pressure",
              "V": "voltage", "A": "current", "K": "temperature", "W": "power", "Hz": "frequency",
              "J": "energy", "m**2": "area", "dimensionless": "dimensionless"}
-    return names.get(si_unit_for(unit), str(registry().Quantity(1, unit).dimensionality))
+    return names.get(si_unit_for(unit), str(registry().Quantity(1, _pint(unit)).dimensionality))

@@ -96,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     elapsed = time.perf_counter() - start
     mode = "quick" if args.quick else "full"
     text = to_markdown(rows, mode=mode, machine=machine_description(), elapsed=elapsed)
-    out = args.output or RESULTS / f"latest-{mode}.md"
+    suffix = "-" + "-".join(chosen) if args.only else ""     # a partial run never replaces the full table
+    out = args.output or RESULTS / f"latest-{mode}{suffix}.md"
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(".md.tmp")
     tmp.write_text(text, encoding="utf-8")

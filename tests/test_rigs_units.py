@@ -59,3 +59,24 @@ def test_dimension_mismatch_is_refused():
 def test_identity_conversion_returns_values_unchanged():
     values = np.array([0.1, 0.2, 0.3])
     np.testing.assert_array_equal(to_si(values, parse_unit("m", column="x"), "m"), values)
+
+
+@pytest.mark.parametrize("text", sorted(__import__("actuator_design.units", fromlist=["x"]).SCALED_UNITS))
+def test_scaled_unit_table_agrees_with_pint(text):
+    """Every table entry is parsed without pint; its SI unit and factor are pint's (rtol 1e-15)."""
+    from actuator_design.units import ScaledUnit, registry
+
+    unit = parse_unit(text, column="x")
+    assert isinstance(unit, ScaledUnit)
+    ureg = registry()
+    pint_unit = ureg.parse_units(text)
+    si = si_unit_for(pint_unit)
+    assert si_unit_for(unit) == si
+    values = np.array([1.0, -2.5, 1234.5678])
+    expected = ureg.Quantity(values, pint_unit).to(si).magnitude
+    np.testing.assert_allclose(to_si(values, unit, si), expected, rtol=1e-15, atol=0)
+
+
+def test_scaled_unit_of_wrong_dimension_gets_pint_message():
+    with pytest.raises(UnitError, match=r"unit 'mm / s' of dimension .* cannot be converted to 'm'"):
+        check_dimension(parse_unit("mm/s", column="AI0"), "m", column="AI0", source="x.csv")

@@ -74,14 +74,14 @@ def command(
     import json
 
     from actuator_design.work.fitting.table import fit_table
-    from actuator_design.work.rigs import iter_bench_chunks
+    from actuator_design.work.rigs import iter_bench_arrays
 
     mapping = map_items or None
     fit_bounds = None if bounds.strip().lower() == "none" else bounds
     lo_m = None if lo is None else lo / 1e3
     v_lo_m_s = None if v_lo is None else v_lo / 1e3
     points = None
-    first = iter_bench_chunks(data[0], format=format, mapping=mapping, profile=profile)
+    first = iter_bench_arrays(data[0], format=format, mapping=mapping, profile=profile)
     head = next(iter(first), None)
     if len(data) == 1 and head is not None and "time" not in head.columns:
         chunks = _chain(head, first)

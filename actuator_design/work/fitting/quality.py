@@ -57,12 +57,38 @@ def propagate_covariance(func, x: np.ndarray, cov: np.ndarray) -> np.ndarray:
     return J @ cov @ J.T
 
 
+#: From this many degrees of freedom on, the t quantile comes from its asymptotic series (below).
+T_SERIES_MIN_DOF = 10_000
+
+
 @lru_cache(maxsize=256)
 def t_quantile_975(dof: int) -> float:
-    """Student-t 0.975 quantile on ``dof`` degrees of freedom (cached: repeated fits share dof)."""
-    from scipy import stats
+    """Student-t 0.975 quantile on ``dof`` degrees of freedom (cached: repeated fits share dof).
 
-    return float(stats.t.ppf(0.975, dof))
+    Below :data:`T_SERIES_MIN_DOF` it is ``scipy.special.stdtrit`` (what ``scipy.stats.t.ppf``
+    evaluates); from there on the Cornish-Fisher series in ``1/dof`` about the normal quantile
+    ``x`` (Abramowitz & Stegun 26.7.5, four terms), whose first omitted term is below
+    ``1e-18`` relative there, so large fits need no scipy import (it costs a few hundred ms).
+    """
+    if dof >= T_SERIES_MIN_DOF:
+        return _t_quantile_series(0.975, dof)
+    from scipy import special
+
+    return float(special.stdtrit(dof, 0.975))
+
+
+def _t_quantile_series(p: float, dof: int) -> float:
+    """Student-t quantile by Abramowitz & Stegun 26.7.5 (accurate for large ``dof``)."""
+    from statistics import NormalDist
+
+    x = NormalDist().inv_cdf(p)
+    x2 = x * x
+    g1 = (x2 + 1.0) * x / 4.0
+    g2 = ((5.0 * x2 + 16.0) * x2 + 3.0) * x / 96.0
+    g3 = (((3.0 * x2 + 19.0) * x2 + 17.0) * x2 - 15.0) * x / 384.0
+    g4 = ((((79.0 * x2 + 776.0) * x2 + 1482.0) * x2 - 1920.0) * x2 - 945.0) * x / 92160.0
+    inv = 1.0 / dof
+    return float(x + inv * (g1 + inv * (g2 + inv * (g3 + inv * g4))))
 
 
 def t_intervals(names, values, cov, dof: int) -> dict:
@@ -94,8 +120,6 @@ def lack_of_fit_warning(rss_model: float, rss_rich: float, sst: float, n: int, p
     -------
     str or None
     """
-    from scipy import stats
-
     dof_rich = n - p_rich
     if dof_rich <= 0 or rss_model <= EXACT_FIT_FRACTION * sst:
         return None
@@ -104,7 +128,9 @@ def lack_of_fit_warning(rss_model: float, rss_rich: float, sst: float, n: int, p
         return None
     rss_rich = max(rss_rich, EXACT_FIT_FRACTION * sst * 1e-6)
     f_stat = (gain / (p_rich - p_model)) / (rss_rich / dof_rich)
-    p_value = float(stats.f.sf(f_stat, p_rich - p_model, dof_rich))
+    from scipy import special  # only here: the early returns above need no scipy import
+
+    p_value = float(special.fdtrc(p_rich - p_model, dof_rich, f_stat))     # = scipy.stats.f.sf
     if p_value >= SIGNIFICANCE:
         return None
     return (f"residuals are systematic: a {richer} explains {100 * gain / rss_model:.0f}% of the residual "

@@ -166,19 +166,59 @@ def _moment_matrix(columns, weights) -> np.ndarray:
     return total
 
 
-class _ForceLengthColumns:
-    def __init__(self, t, y):
-        self.t, self.y, self.size = t, y, t.size
+#: Rows per block of the force-length power sums (scratch of a few blocks stays in L1/L2 cache).
+POWER_BLOCK_ROWS = 1 << 14
 
-    def block(self, rows):
-        t = self.t[rows]
-        z = np.empty((t.size, FORCE_LENGTH_DEGREE + 2))
-        z[:, 0] = 1.0
-        z[:, 1] = t
-        for power in range(2, FORCE_LENGTH_DEGREE + 1):
-            np.multiply(z[:, power - 1], t, out=z[:, power])
-        z[:, -1] = self.y[rows]
-        return z
+
+def _force_length_moments(length, force, weights, x_ref, x_scale, y_ref, y_scale) -> np.ndarray:
+    """``sum w z z^T`` for ``z = (1, t, ..., t^D, y)`` from power sums, one blocked pass.
+
+    The matrix is Hankel in its first ``D + 1`` rows and columns (entry ``(i, j)`` is ``sum w t^(i+j)``),
+    so it needs only ``sum w t^k`` (``k <= 2D``), ``sum w y t^k`` (``k <= D``) and ``sum w y^2``:
+    ``t = (L - x_ref) / x_scale`` and ``y = (F - y_ref) / y_scale`` are formed block by block in reused
+    scratch, never as full-length temporaries.
+    """
+    degree = FORCE_LENGTH_DEGREE
+    size = min(POWER_BLOCK_ROWS, length.size)
+    powers_buf = np.empty((degree + 1, size))       # rows t^1 .. t^D (row 0 unused), then scratch
+    y_buf, scratch_buf = np.empty(size), np.empty(size)
+    t_sums = np.zeros(2 * degree + 1)               # sum w t^k, k = 0 .. 2D
+    yt_sums = np.zeros(degree + 1)                  # sum w y t^k, k = 0 .. D
+    yy = 0.0
+    inv_x, inv_y = 1.0 / x_scale, 1.0 / y_scale
+    for start in range(0, length.size, POWER_BLOCK_ROWS):
+        stop = min(start + POWER_BLOCK_ROWS, length.size)
+        m = stop - start
+        powers, y, scratch = powers_buf[1:, :m], y_buf[:m], scratch_buf[:m]
+        t = powers[0]
+        np.subtract(length[start:stop], x_ref, out=t)
+        np.multiply(t, inv_x, out=t)
+        np.subtract(force[start:stop], y_ref, out=y)
+        np.multiply(y, inv_y, out=y)
+        for k in range(1, degree):
+            np.multiply(powers[k - 1], t, out=powers[k])
+        if weights is None:
+            t_sums[0] += m
+            t_sums[1:degree + 1] += powers.sum(axis=1)
+            t_sums[degree + 1:] += powers @ powers[-1]
+            yt_sums[0] += y.sum()
+            yt_sums[1:] += powers @ y
+            yy += float(y @ y)
+        else:
+            w = weights[start:stop]
+            t_sums[0] += w.sum()
+            t_sums[1:degree + 1] += powers @ w
+            t_sums[degree + 1:] += powers @ np.multiply(w, powers[-1], out=scratch)
+            wy = np.multiply(w, y, out=scratch)
+            yt_sums[0] += wy.sum()
+            yt_sums[1:] += powers @ wy
+            yy += float(wy @ y)
+    index = np.arange(degree + 1)
+    moments = np.empty((degree + 2, degree + 2))
+    moments[:degree + 1, :degree + 1] = t_sums[index[:, None] + index[None, :]]
+    moments[:degree + 1, -1] = moments[-1, :degree + 1] = yt_sums
+    moments[-1, -1] = yy
+    return moments
 
 
 class _ForceVelocityColumns:
@@ -195,9 +235,9 @@ class _ForceVelocityColumns:
         return z
 
 
-def _scale_of(values: np.ndarray, center: float) -> float:
-    """Half the spread about ``center``, falling back to ``|center|`` then 1 for constant data."""
-    spread = 0.5 * float(values.max() - values.min()) if values.size else 0.0
+def _scale_of(low: float, high: float, center: float) -> float:
+    """Half the spread ``high - low``, falling back to ``|center|`` then 1 for constant data."""
+    spread = 0.5 * (high - low)
     if spread > 0:
         return spread
     return abs(center) if center != 0 else 1.0
@@ -236,17 +276,16 @@ def reduce_force_length(length, force, weights=None, *, reference: SufficientSta
     (length, force), weights, n, sum_w = _active((length, force), weights)
     if n == 0:
         raise ValidationError("no force-length samples to fit", source=source)
+    x_min, x_max, y_min, y_max = float(length.min()), float(length.max()), float(force.min()), float(force.max())
     if reference is None:
         x_ref = float(np.mean(length))
         y_ref = float(np.mean(force))
-        x_scale, y_scale = _scale_of(length, x_ref), _scale_of(force, y_ref)
+        x_scale, y_scale = _scale_of(x_min, x_max, x_ref), _scale_of(y_min, y_max, y_ref)
     else:
         x_ref, x_scale, y_ref, y_scale = reference.x_ref, reference.x_scale, reference.y_ref, reference.y_scale
-    t = (length - x_ref) / x_scale
-    y = (force - y_ref) / y_scale
-    moments = _moment_matrix(_ForceLengthColumns(t, y), weights)
+    moments = _force_length_moments(length, force, weights, x_ref, x_scale, y_ref, y_scale)
     return SufficientStats("force_length", moments, n, sum_w, x_ref, x_scale, y_ref, y_scale,
-                           float(length.min()), float(length.max()), float(force.min()), float(force.max()))
+                           x_min, x_max, y_min, y_max)
 
 
 def reduce_force_velocity(velocity, force, weights=None, *, reference: SufficientStats | None = None,

@@ -20,7 +20,8 @@ Rules
 * The ``trial`` and ``time`` columns are not used by the fits. Duplicated rows count as separate
   samples.
 
-The table may be one DataFrame or an iterable of chunks (:func:`actuator_design.work.rigs.iter_bench_chunks`):
+The table may be one DataFrame or an iterable of chunks (:func:`actuator_design.work.rigs.iter_bench_chunks`,
+or the numpy :class:`~actuator_design.work.rigs.tidy.TidyChunk` of :func:`~actuator_design.work.rigs.iter_bench_arrays`):
 force-length rows are reduced to sufficient statistics chunk by chunk, while force-velocity rows
 (velocity, force, length: 24 bytes per row) are collected: which isometric rows anchor F0 depends on
 Lo, known only after the force-length fit, and the eccentric asymptote is fitted on its samples.
@@ -90,25 +91,41 @@ class _Accumulator:
             raise ValidationError("the table has no 'force' column; map a force channel (e.g. --map force=AI1)",
                                   source=self.source)
         self.rows += len(frame)
-        force = frame["force"].to_numpy(dtype=float)
-        level = frame["activation"].to_numpy(dtype=float) if "activation" in cols else np.full(len(frame), math.nan)
-        velocity = frame["velocity"].to_numpy(dtype=float) if "velocity" in cols else None
-        length = frame["length"].to_numpy(dtype=float) if "length" in cols else None
-        iso = np.ones(len(frame), dtype=bool) if velocity is None else np.abs(velocity) <= self.isometric_velocity
-        for value in np.unique(level) if "activation" in cols else [math.nan]:
-            rows = np.ones(len(frame), dtype=bool) if math.isnan(value) else level == value
-            fl_rows = rows & iso
-            if length is not None and fl_rows.any():
-                stats = reduce_force_length(length[fl_rows], force[fl_rows], reference=self.reference,
-                                            source=self.source)
+        force = _column(frame, "force")
+        level = _column(frame, "activation") if "activation" in cols else None
+        velocity = _column(frame, "velocity") if "velocity" in cols else None
+        length = _column(frame, "length") if "length" in cols else None
+        # Row masks: None selects every row (no mask built, no copy made).
+        iso = None if velocity is None else _all_or_mask(np.abs(velocity) <= self.isometric_velocity)
+        for value in np.unique(level) if level is not None else [math.nan]:
+            rows = None if level is None else _all_or_mask(level == value)
+            fl_rows = iso if rows is None else (rows if iso is None else rows & iso)
+            if length is not None and (fl_rows is None or fl_rows.any()):
+                stats = reduce_force_length(_select(length, fl_rows), _select(force, fl_rows),
+                                            reference=self.reference, source=self.source)
                 self.reference = self.reference or stats
                 key = float(value)
                 self.fl_stats[key] = stats if key not in self.fl_stats else self.fl_stats[key].merge(stats)
-            if velocity is not None and rows.any():
+            if velocity is not None and (rows is None or rows.any()):
                 v_list, f_list, l_list = self.fv[float(value)]
-                v_list.append(velocity[rows])
-                f_list.append(force[rows])
-                l_list.append(length[rows] if length is not None else np.full(int(rows.sum()), math.nan))
+                v_list.append(_select(velocity, rows))
+                f_list.append(_select(force, rows))
+                l_list.append(_select(length, rows) if length is not None
+                              else np.full(len(v_list[-1]), math.nan))
+
+
+def _column(frame, name: str) -> np.ndarray:
+    """A column of a DataFrame or :class:`~actuator_design.work.rigs.tidy.TidyChunk` as float64."""
+    return np.asarray(frame[name], dtype=float)
+
+
+def _all_or_mask(mask: np.ndarray) -> np.ndarray | None:
+    """``None`` when ``mask`` selects every row, else ``mask``."""
+    return None if mask.all() else mask
+
+
+def _select(values: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
+    return values if mask is None else values[mask]
 
 
 def _merged_stats(acc, members):
@@ -134,7 +151,7 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
 
     Parameters
     ----------
-    table : pandas.DataFrame or iterable of pandas.DataFrame
+    table : pandas.DataFrame, TidyChunk or an iterable of them
         Tidy columns in SI (``length`` [m], ``force`` [N], ``velocity`` [m/s], ``activation``).
     law : str
         ``"force-length"``, ``"force-velocity"`` or ``"both"``.
@@ -161,9 +178,7 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
     """
     if law not in LAWS:
         raise ValidationError(f"unknown law {law!r}; use one of {', '.join(LAWS)}")
-    import pandas as pd
-
-    chunks = [table] if isinstance(table, pd.DataFrame) else table
+    chunks = [table] if hasattr(table, "columns") else table     # one table, or chunks of one
     acc = _Accumulator(isometric_velocity, source)
     for frame in chunks:
         acc.add(frame)

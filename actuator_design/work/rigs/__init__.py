@@ -7,12 +7,12 @@ with pint (:mod:`actuator_design.units`); the table and its metadata are describ
 
 Public API::
 
-    from actuator_design.work.rigs import read_bench, iter_bench_chunks, inspect_rig, save_bench
+    from actuator_design.work.rigs import read_bench, iter_bench_chunks, iter_bench_arrays, inspect_rig, save_bench
 """
 
-from actuator_design.work.rigs.bench import inspect_rig, iter_bench_chunks, read_bench, save_bench
+from actuator_design.work.rigs.bench import inspect_rig, iter_bench_arrays, iter_bench_chunks, read_bench, save_bench
 from actuator_design.work.rigs.mapping import RigProfile, load_profile, profile_to_toml
 from actuator_design.work.rigs.tidy import ATTRS_KEY, COLUMNS
 
-__all__ = ["read_bench", "iter_bench_chunks", "inspect_rig", "save_bench", "RigProfile", "load_profile",
+__all__ = ["read_bench", "iter_bench_chunks", "iter_bench_arrays", "inspect_rig", "save_bench", "RigProfile", "load_profile",
            "profile_to_toml", "ATTRS_KEY", "COLUMNS"]

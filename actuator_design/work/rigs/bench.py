@@ -1,8 +1,10 @@
 """Import pipeline: file -> reader -> mapping -> validated tidy chunks; inspection; tidy table writing.
 
 :func:`iter_bench_chunks` is the streaming core (bounded memory: one chunk of raw and tidy arrays at a
-time); :func:`read_bench` concatenates it. Several files become trials of one table. Writers append
-chunk by chunk to a temporary file that replaces the destination only when complete.
+time); :func:`read_bench` concatenates it. :func:`iter_bench_arrays` streams the same validated chunks
+as numpy arrays (:class:`~.tidy.TidyChunk`), without pandas and without hashing the file, for fits.
+Several files become trials of one table. Writers append chunk by chunk to a temporary file that
+replaces the destination only when complete.
 """
 
 from __future__ import annotations
@@ -78,10 +80,13 @@ def _estimate_rate(source: RigSource, plan: mapping_mod.MappingPlan) -> float | 
     return None
 
 
-def _prepare_one(path, *, format, mapping, profile, trial) -> PreparedFile:
+def _prepare_one(path, *, format, mapping, profile, trial, provenance=True) -> PreparedFile:
     profile_obj = mapping_mod.coerce_profile(profile)
     source = open_rig(path, format=format, profile=profile_obj)
     plan = mapping_mod.resolve(source, mapping=mapping, profile=profile_obj)
+    if not provenance:
+        return PreparedFile(source=source, plan=plan, metadata={"activation_unit": plan.activation_unit},
+                            trial=trial)
     return _prepare_source(source, plan, trial)
 
 
@@ -130,7 +135,8 @@ def _as_paths(path) -> list:
     return paths
 
 
-def prepare(path, *, format=None, mapping=None, profile=None) -> tuple[list[PreparedFile], dict]:
+def prepare(path, *, format=None, mapping=None, profile=None,
+            provenance: bool = True) -> tuple[list[PreparedFile], dict]:
     """Open and map every input; check they agree; return them with the table's metadata.
 
     Parameters
@@ -139,6 +145,9 @@ def prepare(path, *, format=None, mapping=None, profile=None) -> tuple[list[Prep
         One file, or several to be imported as trials 1, 2, ... of one table.
     format, mapping, profile
         See :func:`read_bench`.
+    provenance : bool
+        Build the full metadata (file hash, header, sample rate, ...). False keeps only
+        ``activation_unit``: all a fit needs, without reading the whole file for its SHA-256.
 
     Returns
     -------
@@ -152,7 +161,8 @@ def prepare(path, *, format=None, mapping=None, profile=None) -> tuple[list[Prep
     paths = _as_paths(path)
     multi = len(paths) > 1
     prepared = [_prepare_one(p, format=format, mapping=mapping, profile=profile,
-                             trial=(k + 1) if multi else None) for k, p in enumerate(paths)]
+                             trial=(k + 1) if multi else None, provenance=provenance)
+                for k, p in enumerate(paths)]
     first = prepared[0]
     for item in prepared[1:]:
         if item.plan.tidy_columns() != first.plan.tidy_columns():
@@ -163,7 +173,10 @@ def prepare(path, *, format=None, mapping=None, profile=None) -> tuple[list[Prep
             raise ValidationError(f"activation is in {item.plan.activation_unit} but "
                                   f"{first.source.path.name} has {first.plan.activation_unit}; import "
                                   "files with the same kind of drive together", source=item.source.path)
-    metadata = tidy.combine_metadata([p.metadata for p in prepared]) if multi else prepared[0].metadata
+    if multi and provenance:
+        metadata = tidy.combine_metadata([p.metadata for p in prepared])
+    else:
+        metadata = prepared[0].metadata
     return prepared, metadata
 
 
@@ -176,8 +189,20 @@ def output_columns(prepared: Sequence[PreparedFile]) -> list[str]:
 
 
 def _stream(prepared: Sequence[PreparedFile], metadata: dict, chunksize: int):
+    """Validated tidy chunks as DataFrames (index counting rows per file), metadata in ``attrs``."""
     import pandas as pd
 
+    columns = output_columns(prepared)
+    for data, start in _stream_arrays(prepared, chunksize):
+        n = len(data[columns[0]])
+        frame = pd.DataFrame(data, columns=columns, copy=False)
+        frame.index = pd.RangeIndex(start, start + n)
+        frame.attrs[tidy.ATTRS_KEY] = copy.deepcopy(metadata)
+        yield frame
+
+
+def _stream_arrays(prepared: Sequence[PreparedFile], chunksize: int):
+    """Validated tidy chunks as ``({column: array}, first row within its file)``, columns in order."""
     if chunksize < 1:
         raise UsageError(f"chunksize must be a positive number of rows, not {chunksize}")
     columns = output_columns(prepared)
@@ -190,17 +215,19 @@ def _stream(prepared: Sequence[PreparedFile], metadata: dict, chunksize: int):
         for chunk in source.read_chunks(plan.channels, chunksize):
             if not len(chunk):
                 continue
+            # Blank rows (every channel empty) are dropped; none can be unless the first channel has NaN.
             blank = np.isnan(chunk.data[plan.channels[0]])
-            for name in plan.channels[1:]:
-                blank &= np.isnan(chunk.data[name])
-            values = plan.apply(chunk)
-            keep = ~blank
-            locate = chunk.locate
             if blank.any():
-                index = np.flatnonzero(keep)
+                for name in plan.channels[1:]:
+                    blank &= np.isnan(chunk.data[name])
+            values = plan.apply(chunk)
+            locate = chunk.locate
+            n = len(chunk)
+            if blank.any():
+                index = np.flatnonzero(~blank)
                 values = {c: v[index] for c, v in values.items()}
                 locate = (lambda base, idx: (lambda i: base(int(idx[i]))))(chunk.locate, index)
-            n = int(keep.sum())
+                n = index.size
             if n == 0:
                 continue
             for column, array in values.items():
@@ -216,14 +243,9 @@ def _stream(prepared: Sequence[PreparedFile], metadata: dict, chunksize: int):
                 trial = np.full(n, trial_ids.setdefault((k, None), len(trial_ids) + 1), dtype=np.int64)
             if "time" in values:
                 order.check(values["time"], trial, locate)
-            data = {}
-            for column in columns:
-                data[column] = trial if column == "trial" else values[column]
-            frame = pd.DataFrame(data, columns=columns, copy=False)
-            frame.index = pd.RangeIndex(rows, rows + n)
+            data = {column: trial if column == "trial" else values[column] for column in columns}
+            yield data, rows
             rows += n
-            frame.attrs[tidy.ATTRS_KEY] = copy.deepcopy(metadata)
-            yield frame
         if rows == 0:
             raise ValidationError("file has a header but no data rows; export the recording again with "
                                   "its data", source=source.path)
@@ -253,6 +275,37 @@ def iter_bench_chunks(path, *, chunksize: int = DEFAULT_CHUNKSIZE, format=None, 
     """
     prepared, metadata = prepare(path, format=format, mapping=mapping, profile=profile)
     yield from _stream(prepared, metadata, chunksize)
+
+
+def iter_bench_arrays(path, *, chunksize: int = DEFAULT_CHUNKSIZE, format=None, mapping=None,
+                      profile=None) -> Iterator[tidy.TidyChunk]:
+    """Stream a rig file (or several, as trials) as validated tidy numpy chunks, for fits.
+
+    The same rows, values, checks and messages as :func:`iter_bench_chunks`, but each chunk is a
+    :class:`~.tidy.TidyChunk` of numpy arrays whose ``attrs`` carry only ``activation_unit`` (the file
+    is not hashed and pandas is not imported).
+
+    Parameters
+    ----------
+    path : path-like or sequence of path-like
+    chunksize : int
+        Rows per chunk.
+    format, mapping, profile
+        See :func:`read_bench`.
+
+    Yields
+    ------
+    TidyChunk
+
+    Raises
+    ------
+    InputFileError, UnitError, ValidationError
+        One-line messages naming the file, the line or column and the fix.
+    """
+    prepared, metadata = prepare(path, format=format, mapping=mapping, profile=profile, provenance=False)
+    attrs = {tidy.ATTRS_KEY: {"activation_unit": metadata.get("activation_unit")}}
+    for data, _ in _stream_arrays(prepared, chunksize):
+        yield tidy.TidyChunk(data, attrs)
 
 
 def read_bench(path, *, format=None, mapping=None, profile=None):

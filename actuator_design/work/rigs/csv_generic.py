@@ -8,6 +8,10 @@ Handles, all detected from the content:
   separators (``"1,234.5"``);
 - UTF-8 with or without BOM, and cp1252.
 
+Plain numeric tables (decimal point, one line per row) are parsed by pyarrow in blocks
+(:mod:`.arrow_csv`); any other layout, and any block that is not plain, by pandas
+(:func:`.textparse.read_delimited_chunks`), with the same rows, values and messages.
+
 A tidy table written by :func:`actuator_design.work.rigs.save_bench` carries its metadata as JSON on a
 first line ``# actuator_design: {...}``; it is restored on reading.
 """
@@ -18,7 +22,7 @@ import json
 from typing import Iterator
 
 from actuator_design.errors import InputFileError
-from actuator_design.work.rigs import textparse
+from actuator_design.work.rigs import arrow_csv, textparse
 from actuator_design.work.rigs.source import FileProbe, RawChunk, RigSource
 
 READER = "csv_generic"
@@ -108,10 +112,21 @@ def open_table(probe: FileProbe, *, reader: str, reader_version: str) -> RigSour
     header = parse_preamble(layout.preamble)
     first_data_line = layout.data_index + 1
 
-    def read_chunks(names: list[str], chunksize: int) -> Iterator[RawChunk]:
+    offset = arrow_csv.data_offset(probe.head, first_data_line, delimiter=delimiter, decimal=layout.decimal,
+                                   thousands=layout.thousands)
+
+    def generic_chunks(names: list[str], chunksize: int, first_line: int) -> Iterator[RawChunk]:
         return textparse.read_delimited_chunks(
             source, encoding=probe.encoding, layout=layout, channels=channels, names=list(names),
-            chunksize=chunksize, first_data_line=first_data_line, source=source)
+            chunksize=chunksize, first_data_line=first_line, source=source)
+
+    def read_chunks(names: list[str], chunksize: int) -> Iterator[RawChunk]:
+        if offset is None:
+            return generic_chunks(names, chunksize, first_data_line)
+        return arrow_csv.read_plain_chunks(
+            source, offset=offset, delimiter=delimiter, channels=channels, names=list(names),
+            chunksize=chunksize, first_data_line=first_data_line,
+            fallback=lambda row: generic_chunks(names, chunksize, first_data_line + row))
 
     header_info = {"delimiter": delimiter, "decimal": layout.decimal, "thousands": layout.thousands,
                    "encoding": probe.encoding, "header_line": layout.names_index + 1,

@@ -15,7 +15,7 @@ import numpy as np
 
 from actuator_design.errors import InputFileError
 from actuator_design.work.rigs import textparse
-from actuator_design.work.rigs.source import Channel, FileProbe, RawChunk, RigSource, row_locator
+from actuator_design.work.rigs.source import Channel, FileProbe, RawChunk, RigSource, prefetch, row_locator
 
 READER = "parquet"
 READER_VERSION = "1"
@@ -25,6 +25,19 @@ METADATA_KEY = b"actuator_design"
 def sniff(probe: FileProbe) -> bool:
     """True when the file starts with the parquet magic ``PAR1``."""
     return probe.head.startswith(b"PAR1")
+
+
+def float64_values(array) -> np.ndarray:
+    """A pyarrow array as float64 numpy values (nulls as NaN).
+
+    A float64 array without nulls is viewed in place (read-only, no copy); pyarrow's own
+    ``to_numpy`` would import pandas (half a second) even then.
+    """
+    import pyarrow as pa
+
+    if array.type == pa.float64() and array.null_count == 0:
+        return np.frombuffer(array.buffers()[1], dtype=np.float64, count=len(array), offset=array.offset * 8)
+    return np.asarray(array.to_numpy(zero_copy_only=False), dtype=np.float64)
 
 
 def _open(path):
@@ -103,6 +116,10 @@ def open_source(probe: FileProbe) -> RigSource:
                              source=source) from None
 
     def read_chunks(names: list[str], chunksize: int) -> Iterator[RawChunk]:
+        # pyarrow decodes the next batch in the background while the caller uses this one
+        return prefetch(_batches(names, chunksize))
+
+    def _batches(names: list[str], chunksize: int) -> Iterator[RawChunk]:
         reader = _open(source)
         start = 0
         try:
@@ -111,7 +128,7 @@ def open_source(probe: FileProbe) -> RigSource:
                 for n in names:
                     array = batch.column(columns[n])
                     try:
-                        data[n] = np.asarray(array.to_numpy(zero_copy_only=False), dtype=np.float64)
+                        data[n] = float64_values(array)
                     except (TypeError, ValueError, pa.ArrowException):
                         raise InputFileError(f"column '{n}' holds non-numeric data ({array.type}); map a "
                                              "numeric column", source=source,

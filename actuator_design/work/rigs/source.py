@@ -4,15 +4,18 @@ A reader turns a file into a :class:`RigSource`: the channels (name, unit as wri
 the rig's own header fields, calibration and protocol, the declared sample rate, and a function that
 streams the chosen channels as :class:`RawChunk` objects of float64 arrays in the channel's own units.
 Mapping to tidy columns and conversion to SI happen afterwards (:mod:`.mapping`), the same for all
-readers. :func:`probe_file` reads the file once to hash it and to decide its text encoding.
+readers. :func:`probe_file` reads the file once to decide its text encoding; the SHA-256 recorded as
+provenance is computed on first use (a fit of a table never needs it).
 """
 
 from __future__ import annotations
 
 import codecs
 import hashlib
+import os
 import re
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Callable, Iterator
 
@@ -35,8 +38,6 @@ class FileProbe:
     path : pathlib.Path
     size : int
         Size in bytes.
-    sha256 : str
-        Hex digest of the whole file (provenance).
     head : bytes
         The first :data:`HEAD_BYTES` bytes.
     encoding : str or None
@@ -46,9 +47,27 @@ class FileProbe:
 
     path: Path
     size: int
-    sha256: str
     head: bytes
     encoding: str | None
+
+    @cached_property
+    def sha256(self) -> str:
+        """Hex digest of the whole file (provenance), read on first use.
+
+        Raises
+        ------
+        InputFileError
+            The file can no longer be read.
+        """
+        digest = hashlib.sha256()
+        try:
+            with open(self.path, "rb") as handle:
+                while block := handle.read(_BLOCK):
+                    digest.update(block)
+        except OSError as exc:
+            raise InputFileError(f"cannot read the file ({exc.strerror}); check its permissions",
+                                 source=self.path) from None
+        return digest.hexdigest()
 
     @property
     def complete(self) -> bool:
@@ -76,7 +95,7 @@ class FileProbe:
 
 
 def probe_file(path) -> FileProbe:
-    """Read ``path`` once: size, SHA-256, head and text encoding.
+    """Read ``path`` once: size, head and text encoding (the SHA-256 follows on first use).
 
     Parameters
     ----------
@@ -96,7 +115,6 @@ def probe_file(path) -> FileProbe:
         raise InputFileError("file not found; check the path", source=path)
     if path.is_dir():
         raise InputFileError("is a directory, not a rig file; give a file", source=path)
-    digest = hashlib.sha256()
     utf8 = codecs.getincrementaldecoder("utf-8")()
     decodable = {"utf-8": True, "cp1252": True}
     has_nul = False
@@ -108,14 +126,19 @@ def probe_file(path) -> FileProbe:
                 if not head:
                     head = block[:HEAD_BYTES]
                 size += len(block)
-                digest.update(block)
                 has_nul = has_nul or b"\x00" in block
-                if decodable["utf-8"] and not has_nul:
+                if has_nul:              # binary: no encoding whatever follows; only the size is left
+                    size = os.fstat(handle.fileno()).st_size
+                    break
+                # An ASCII block decodes in both encodings: only a pending UTF-8 sequence needs the decoder.
+                ascii_block = block.isascii()
+                if decodable["utf-8"] and not has_nul and not (ascii_block and not utf8.getstate()[0]):
                     try:
                         utf8.decode(block)
                     except UnicodeDecodeError:
                         decodable["utf-8"] = False
-                if decodable["cp1252"] and any(byte in block for byte in _CP1252_UNDEFINED):
+                if decodable["cp1252"] and not ascii_block \
+                        and any(byte in block for byte in _CP1252_UNDEFINED):
                     decodable["cp1252"] = False
         try:
             utf8.decode(b"", final=True)
@@ -131,7 +154,7 @@ def probe_file(path) -> FileProbe:
         encoding = "utf-8-sig" if head.startswith(codecs.BOM_UTF8) else "utf-8"
     elif not has_nul and decodable["cp1252"]:
         encoding = "cp1252"
-    return FileProbe(path=path, size=size, sha256=digest.hexdigest(), head=head, encoding=encoding)
+    return FileProbe(path=path, size=size, head=head, encoding=encoding)
 
 
 @dataclass(frozen=True)
@@ -180,6 +203,54 @@ class RawChunk:
 
     def __len__(self) -> int:
         return len(next(iter(self.data.values()))) if self.data else 0
+
+
+def prefetch(items: Iterator, depth: int = 1) -> Iterator:
+    """Yield the items of ``items``, producing up to ``depth`` ahead in a background thread.
+
+    For readers whose work (pyarrow parsing and decoding) releases the GIL: the next block is read
+    while the caller validates and reduces the current one. An exception raised by ``items`` is
+    re-raised here, in order; closing this generator early stops the thread at its next item.
+    """
+    import queue
+    import threading
+
+    slots: queue.Queue = queue.Queue(maxsize=depth)
+    stop = threading.Event()
+    done = object()
+
+    def put(entry) -> bool:
+        while not stop.is_set():
+            try:
+                slots.put(entry, timeout=0.1)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def produce() -> None:
+        try:
+            for item in items:
+                if not put((item, None)):
+                    return
+        except BaseException as exc:  # handed to the consumer, raised there
+            put((None, exc))
+            return
+        put((done, None))
+
+    thread = threading.Thread(target=produce, name="actuator-design-prefetch", daemon=True)
+    thread.start()
+    try:
+        while True:
+            item, exc = slots.get()
+            if exc is not None:
+                raise exc
+            if item is done:
+                return
+            yield item
+    finally:
+        stop.set()
+        thread.join()
 
 
 def line_locator(first_line: int, start_row: int) -> Callable[[int], str]:

@@ -33,6 +33,35 @@ UNITLESS = ("stim", "trial")
 MEASURED = ("length", "force", "velocity")
 
 
+class TidyChunk:
+    """Consecutive rows of a tidy table as numpy arrays: the part of a DataFrame the fits use.
+
+    Parameters
+    ----------
+    data : dict of str to numpy.ndarray
+        Tidy column -> values in SI (equal lengths), in canonical column order.
+    attrs : dict
+        Metadata, as in ``DataFrame.attrs`` (``{"actuator_design": {...}}``).
+    """
+
+    def __init__(self, data: dict[str, np.ndarray], attrs: dict):
+        self.data = data
+        self.attrs = attrs
+
+    @property
+    def columns(self) -> list[str]:
+        return list(self.data)
+
+    def __getitem__(self, column: str) -> np.ndarray:
+        return self.data[column]
+
+    def __contains__(self, column: str) -> bool:
+        return column in self.data
+
+    def __len__(self) -> int:
+        return len(next(iter(self.data.values()))) if self.data else 0
+
+
 def header_label(column: str, activation_unit: str | None) -> str:
     """CSV header of a tidy column: ``length [m]``, ``activation [Pa]``, ``stim``."""
     if column in SI_UNITS:
