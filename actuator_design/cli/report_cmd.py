@@ -58,6 +58,11 @@ def _run(inputs: list[Path], out_base: Path, *, formats: str, title: Optional[st
             "findings": [f.to_dict() for f in assessment.findings]}
 
 
+def _call(job):
+    """Run one prepared report job (a module-level function, so worker processes can receive it)."""
+    return job()
+
+
 def _print(results: list[dict], as_json: bool) -> None:
     if as_json:
         emit_json({"reports": results})
@@ -152,14 +157,22 @@ def demo(
     """
     from actuator_design.work.demo import demo_campaigns
 
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+    from functools import partial
+
     output.mkdir(parents=True, exist_ok=True)
-    results = []
-    for campaign in demo_campaigns():
-        args = ["-o", str(output), "--format", formats]
-        results.append(_run(list(campaign.paths), output / campaign.name, formats=formats, title=campaign.title,
-                            envelope="klute2002", rows=None, bounds="none", literature=None, force=True,
-                            command=_command_line("demo", args), lo_m=campaign.lo_m, name=campaign.label,
-                            display_names=campaign.display_names,
-                            label=campaign.name))
+    args = ["-o", str(output), "--format", formats]
+    jobs = [partial(_run, list(c.paths), output / c.name, formats=formats, title=c.title, envelope="klute2002",
+                    rows=None, bounds="none", literature=None, force=True, command=_command_line("demo", args),
+                    lo_m=c.lo_m, name=c.label, display_names=c.display_names, label=c.name)
+            for c in demo_campaigns()]
+    workers = min(len(jobs), os.cpu_count() or 1)
+    if workers > 1:
+        # The variants are independent: render them side by side, one process per core.
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(_call, jobs))
+    else:
+        results = [job() for job in jobs]
     _print(results, as_json)
     _exit(results, strict)
