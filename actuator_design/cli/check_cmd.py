@@ -7,10 +7,10 @@ from typing import List, Optional, Tuple
 
 import typer
 
-from actuator_design.cli.common import JsonOption, LiteratureOption, console, database, emit_json, fmt, split_list
+from actuator_design.cli.common import JsonOption, LiteratureOption, console, database, emit_json, split_list
+from actuator_design.cli.score_table import criteria_table
 
 _VERDICT_ORDER = {"pass": 0, "incomplete": 1, "fail": 2}
-_STATUS_STYLE = {"pass": "green", "fail": "bold red", "not assessed": "yellow"}
 _HELP = """Score candidate actuators against a muscle envelope (parameter bounds, curve bands,
 eccentric branch, physical sanity) and give each a verdict and a 0-100 ranking score.
 
@@ -24,27 +24,9 @@ something could not be assessed (a missing part counts as not assessed, never as
 Exit code 0 when every candidate passes, 1 otherwise, 3 for bad input."""
 
 
-def _bound_text(bound) -> str:
-    if bound is None:
-        return "—"
-    if isinstance(bound, (tuple, list)):
-        return f"[{fmt(float(bound[0]))}, {fmt(float(bound[1]))}]"
-    return fmt(float(bound))
-
-
 def _print_score(out, score, rank: int | None) -> None:
-    from rich.table import Table
-
     title = f"{score.candidate}" + (f"  (rank {rank})" if rank else "")
-    grid = Table(title=title, title_justify="left", caption=", ".join(score.sources) or None,
-                 caption_justify="left")
-    for col in ("criterion", "result", "value", "bound", "margin", "where"):
-        grid.add_column(col, no_wrap=col in ("criterion", "result"))
-    for c in score.criteria:
-        style = _STATUS_STYLE[c.status]
-        margin = "—" if c.margin is None else f"{fmt(float(c.margin), 3)} {c.unit}".strip()
-        grid.add_row(c.name, f"[{style}]{c.status}[/{style}]", fmt(c.value), _bound_text(c.bound), margin,
-                     c.where or "—")
+    grid = criteria_table(score, title, ", ".join(score.sources) or None)
     out.print(grid)
     for c in score.failures:
         out.print(f"  [red]✗[/red] {c.name}: {c.message}")

@@ -10,35 +10,13 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, LiteratureOption, command_group, console, database, emit_json, fmt
+from actuator_design.cli.score_table import STATUS_STYLE, criteria_table
 
 app = command_group("Design mode: predict an artificial muscle's curves from its construction "
                     "(DESIGN.toml) and search designs that meet the envelope (SPACE.toml).")
 
-_STYLE = {"pass": "green", "fail": "bold red", "not assessed": "yellow", "incomplete": "bold yellow"}
 EnvelopeOption = typer.Option("klute2002", "--envelope", metavar="NAME",
                               help="klute2002 (published eq 3, default) or all-rows.")
-
-
-def _bound(bound) -> str:
-    if bound is None:
-        return "—"
-    if isinstance(bound, (tuple, list)):
-        return f"[{fmt(float(bound[0]))}, {fmt(float(bound[1]))}]"
-    return fmt(float(bound))
-
-
-def _criteria_table(score, title: str):
-    from rich.table import Table
-
-    grid = Table(title=title, title_justify="left")
-    for col in ("criterion", "result", "value", "bound", "margin", "where"):
-        grid.add_column(col, no_wrap=col in ("criterion", "result"))
-    for c in score.criteria:
-        style = _STYLE[c.status]
-        margin = "—" if c.margin is None else f"{fmt(float(c.margin), 3)} {c.unit}".strip()
-        grid.add_row(c.name, f"[{style}]{c.status}[/{style}]", fmt(c.value), _bound(c.bound), margin,
-                     c.where or "—")
-    return grid
 
 
 def _print_prediction(out, p) -> None:
@@ -77,11 +55,11 @@ def _print_prediction(out, p) -> None:
     params.add_row(*(fmt(pr[k]) for k in ("k1", "k2", "k3", "a_rel", "b_rel", "eccentric_asymptote")),
                    f"{p.hill.force_rms:.3g} FLo")
     out.print(params)
-    out.print(_criteria_table(p.score, "Predicted curves against the envelope"))
-    out.print(_criteria_table(p.parameter_score, "Fitted constants against the envelope (what `design search` ranks)"))
+    out.print(criteria_table(p.score, "Predicted curves against the envelope"))
+    out.print(criteria_table(p.parameter_score, "Fitted constants against the envelope (what `design search` ranks)"))
     for label, score in (("curves", p.score), ("fitted constants", p.parameter_score)):
         parts = ", ".join(f"{k} {v:.1f}" for k, v in part_quality(score).items() if v is not None)
-        style = _STYLE[score.verdict]
+        style = STATUS_STYLE[score.verdict]
         out.print(f"{label}: [{style}]{score.verdict.upper()}[/{style}] score {score.score:.1f}/100 ({parts})")
     for note in p.notes:
         out.print(f"  note: {note}")
@@ -176,7 +154,7 @@ def _print_search(out, r, written: Path | None) -> None:
             out.print("  " + "   ".join(f"{p['score']:.2f} @ {p[goal]:.4g}" for p in shown))
     p = r.prediction
     for label, score in (("curves", p.score), ("fitted constants", p.parameter_score)):
-        style = _STYLE[score.verdict]
+        style = STATUS_STYLE[score.verdict]
         failed = ", ".join(c.name for c in score.failures)
         out.print(f"best design, {label}: [{style}]{score.verdict.upper()}[/{style}] score {score.score:.1f}/100"
                   + (f" — failed: {failed}" if failed else ""))

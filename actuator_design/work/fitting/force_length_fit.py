@@ -27,6 +27,7 @@ from actuator_design.errors import FitError, ValidationError
 from actuator_design.work.fitting.bounds import FORCE_LENGTH_PARAMS, resolve_bounds
 from actuator_design.work.fitting.dpp import cholesky_factor, solve_constrained_lsq
 from actuator_design.work.fitting.quality import lack_of_fit_warning, propagate_covariance, t_intervals
+from actuator_design.work.fitting.samples import positive_or_none
 from actuator_design.work.fitting.sufficient_stats import SufficientStats, reduce_force_length
 
 #: Lengths spanning less than this fraction of their magnitude cannot separate k1, k2, k3.
@@ -73,18 +74,6 @@ def fit_force_length(length, force, *, lo=None, f_lo=None, bounds=None, weights=
     """
     stats = reduce_force_length(length, force, weights, source=source)
     return solve_force_length(stats, lo=lo, f_lo=f_lo, bounds=bounds, activation=activation, source=source)
-
-
-def _positive(value, name, source):
-    if value is None:
-        return None
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be a number, got {value!r}", source=source) from None
-    if not math.isfinite(number) or number <= 0:
-        raise ValidationError(f"{name} must be positive and finite, got {number:g}", source=source)
-    return number
 
 
 def _check_design(stats: SufficientStats, source) -> None:
@@ -169,8 +158,8 @@ def solve_force_length(stats: SufficientStats, *, lo=None, f_lo=None, bounds=Non
     """
     if stats.kind != "force_length":
         raise ValidationError(f"expected force-length statistics, got {stats.kind!r}")
-    lo = _positive(lo, "lo", source)
-    f_lo = _positive(f_lo, "f_lo", source)
+    lo = positive_or_none(lo, "lo", source)
+    f_lo = positive_or_none(f_lo, "f_lo", source)
     _check_design(stats, source)
     resolved = resolve_bounds(bounds, FORCE_LENGTH_PARAMS)
     moments = stats.moments / stats.sum_w

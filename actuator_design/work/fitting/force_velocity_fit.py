@@ -42,7 +42,7 @@ from actuator_design.work.fitting.box_gauss_newton import BoxResult, minimize_bo
 from actuator_design.work.fitting.dpp import cholesky_factor, solve_constrained_lsq
 from actuator_design.work.fitting.hill_residual import BinnedResidual, SampleResidual
 from actuator_design.work.fitting.quality import propagate_covariance, runs_warning, t_intervals, t_quantile_975
-from actuator_design.work.fitting.samples import as_samples
+from actuator_design.work.fitting.samples import as_samples, positive_or_none
 from actuator_design.work.fitting.sufficient_stats import (
     VELOCITY_BINS,
     SufficientStats,
@@ -89,18 +89,6 @@ def _effective_box(resolved: ResolvedBounds, v_lo) -> _Box:
     return _Box(a_box, b_phys, resolved, sources)
 
 
-def _positive(value, name, source):
-    if value is None:
-        return None
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be a number, got {value!r}", source=source) from None
-    if not math.isfinite(number) or number <= 0:
-        raise ValidationError(f"{name} must be positive and finite, got {number:g}", source=source)
-    return number
-
-
 def _check_design(stats: SufficientStats, n_params: int, source) -> None:
     if stats.n < n_params:
         raise ValidationError(f"fewer concentric force-velocity samples ({stats.n}) than parameters "
@@ -137,8 +125,8 @@ def solve_force_velocity_algebraic(stats: SufficientStats, *, f0=None, v_lo=None
     """
     if stats.kind != "force_velocity":
         raise ValidationError(f"expected force-velocity statistics, got {stats.kind!r}")
-    f0 = _positive(f0, "f0", source)
-    v_lo = _positive(v_lo, "v_lo", source)
+    f0 = positive_or_none(f0, "f0", source)
+    v_lo = positive_or_none(v_lo, "v_lo", source)
     box = _effective_box(resolve_bounds(bounds, FORCE_VELOCITY_PARAMS), v_lo)
     return _solve_algebraic(stats, f0, v_lo, box, source)
 
@@ -448,8 +436,8 @@ def fit_force_velocity(velocity, force, *, f0=None, v_lo=None, bounds=None, weig
         Bounds that cannot be met, solver failure, no convergence.
     """
     V, F, w = as_samples(("velocity", "force"), (velocity, force), weights, source=source)
-    f0 = _positive(f0, "f0", source)
-    v_lo = _positive(v_lo, "v_lo", source)
+    f0 = positive_or_none(f0, "f0", source)
+    v_lo = positive_or_none(v_lo, "v_lo", source)
     box = _effective_box(resolve_bounds(bounds, FORCE_VELOCITY_PARAMS), v_lo)
     all_concentric = w is None and V.size > 0 and float(V.min()) >= 0
     if all_concentric:
@@ -512,8 +500,8 @@ def solve_force_velocity(stats: SufficientStats, *, f0=None, v_lo=None, bounds=N
     if stats.x_min < 0:
         raise ValidationError(f"the statistics include lengthening velocities (down to {stats.x_min:g} m/s); "
                               "reduce only V >= 0 samples for Hill's law", source=source)
-    f0 = _positive(f0, "f0", source)
-    v_lo = _positive(v_lo, "v_lo", source)
+    f0 = positive_or_none(f0, "f0", source)
+    v_lo = positive_or_none(v_lo, "v_lo", source)
     box = _effective_box(resolve_bounds(bounds, FORCE_VELOCITY_PARAMS), v_lo)
     return _fit_concentric(stats, None, f0, v_lo, box, refine, activation, source)
 

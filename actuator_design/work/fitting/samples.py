@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from actuator_design.errors import ValidationError
@@ -62,3 +64,22 @@ def as_samples(names: tuple[str, ...], arrays: tuple, weights=None, *, source=No
             raise ValidationError("all weights are zero; nothing to fit", source=source)
         weights = w
     return (*out, weights)
+
+
+def positive_or_none(value, name: str, source=None) -> float | None:
+    """Check an optional scale (Lo, FLo, F0, VLo): None stays None, else a positive finite float.
+
+    Raises
+    ------
+    ValidationError
+        ``value`` is not a number, not finite, or not positive.
+    """
+    if value is None:
+        return None
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{name} must be a number, got {value!r}", source=source) from None
+    if not math.isfinite(number) or number <= 0:
+        raise ValidationError(f"{name} must be positive and finite, got {number:g}", source=source)
+    return number
