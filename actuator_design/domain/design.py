@@ -444,21 +444,37 @@ def load_design(path: os.PathLike | str) -> Design:
         A field is missing, unknown or out of range (the message names it).
     """
     p = Path(path)
+    return design_from_mapping(read_toml_file(p, "design"), source=p, name=p.stem)
+
+
+def read_toml_file(path: Path, kind: str) -> dict:
+    """Read a design-mode TOML file (UTF-8, with or without BOM) into a dict.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    kind : str
+        ``"design"`` or ``"space"``, named in the messages.
+
+    Raises
+    ------
+    InputFileError
+        Missing, a directory, unreadable, not UTF-8, or not valid TOML.
+    """
     try:
-        text = p.read_bytes().decode("utf-8-sig")
+        text = path.read_bytes().decode("utf-8-sig")
     except FileNotFoundError:
-        raise InputFileError("file not found; check the path", source=p) from None
+        raise InputFileError("file not found; check the path", source=path) from None
     except IsADirectoryError:
-        raise InputFileError("is a directory; give a design TOML file", source=p) from None
+        raise InputFileError(f"is a directory; give a {kind} TOML file", source=path) from None
     except OSError as exc:
-        raise InputFileError(f"cannot read the file ({exc.strerror})", source=p) from None
+        raise InputFileError(f"cannot read the file ({exc.strerror})", source=path) from None
     except UnicodeDecodeError:
-        raise InputFileError("is not UTF-8 text; a design file is TOML", source=p) from None
+        raise InputFileError(f"is not UTF-8 text; a {kind} file is TOML", source=path) from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(f"is not valid TOML ({exc})", source=p) from None
-    return design_from_mapping(data, source=p, name=p.stem)
+        raise InputFileError(f"is not valid TOML ({exc})", source=path) from None
 
 
 # -- writing --------------------------------------------------------------------------------------

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal, Mapping
@@ -40,8 +39,8 @@ from typing import Annotated, Literal, Mapping
 import pydantic
 from pydantic import BaseModel, ConfigDict, Field
 
-from actuator_design.domain.design import Design, design_from_mapping, load_design
-from actuator_design.errors import InputFileError, ValidationError
+from actuator_design.domain.design import Design, design_from_mapping, load_design, read_toml_file
+from actuator_design.errors import ValidationError
 from actuator_design.work.design.batch import VALUE_KEYS, design_values
 
 VARIABLE_KEYS = tuple(k for k in VALUE_KEYS if k != "damper.type")
@@ -284,19 +283,7 @@ def load_space(path: os.PathLike | str) -> DesignSpace:
         A field of the space or of its base design is invalid (the message names it).
     """
     p = Path(path)
-    try:
-        data = tomllib.loads(p.read_bytes().decode("utf-8"))
-    except FileNotFoundError:
-        raise InputFileError("file not found; check the path", source=p) from None
-    except IsADirectoryError:
-        raise InputFileError("is a directory; give a SPACE.toml file", source=p) from None
-    except OSError as exc:
-        raise InputFileError(f"cannot read the file ({exc.strerror})", source=p) from None
-    except UnicodeDecodeError:
-        raise InputFileError("is not UTF-8 text; a space file is TOML", source=p) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(f"is not valid TOML ({exc})", source=p) from None
-    return space_from_mapping(data, source=p, base_dir=p.parent)
+    return space_from_mapping(read_toml_file(p, "space"), source=p, base_dir=p.parent)
 
 
 __all__ = ["DesignSpace", "Variable", "Constraints", "SearchSettings", "load_space", "space_from_mapping",
