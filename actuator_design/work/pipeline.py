@@ -39,6 +39,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -112,20 +113,16 @@ class PipelineOptions:
 
 
 def _sha256(path: Path) -> tuple[str, int]:
-    digest = hashlib.sha256()
-    size = 0
+    """SHA-256 hex digest and size [bytes] of an input file."""
     try:
         with open(path, "rb") as handle:
-            while block := handle.read(1 << 20):
-                digest.update(block)
-                size += len(block)
+            return hashlib.file_digest(handle, "sha256").hexdigest(), os.fstat(handle.fileno()).st_size
     except FileNotFoundError:
         raise InputFileError("file not found; check the path", source=path) from None
     except IsADirectoryError:
         raise InputFileError("is a directory; give a file", source=path) from None
     except OSError as exc:
         raise InputFileError(f"cannot read the file ({exc.strerror})", source=path) from None
-    return digest.hexdigest(), size
 
 
 def _head_text(path: Path, limit: int = 8192) -> str:

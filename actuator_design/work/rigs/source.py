@@ -59,15 +59,12 @@ class FileProbe:
         InputFileError
             The file can no longer be read.
         """
-        digest = hashlib.sha256()
         try:
             with open(self.path, "rb") as handle:
-                while block := handle.read(_BLOCK):
-                    digest.update(block)
+                return hashlib.file_digest(handle, "sha256").hexdigest()
         except OSError as exc:
             raise InputFileError(f"cannot read the file ({exc.strerror}); check its permissions",
                                  source=self.path) from None
-        return digest.hexdigest()
 
     @property
     def complete(self) -> bool:
