@@ -6,6 +6,7 @@ import os
 import shutil
 import subprocess
 import sys
+import sysconfig
 from pathlib import Path
 
 import pytest
@@ -13,9 +14,24 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 
 
+def _see_outer_dependencies(python: Path) -> None:
+    """Let the new venv import the dependencies installed where the tests run, wherever that is.
+
+    ``venv --system-site-packages`` would expose the *base* interpreter's packages, which inside an outer
+    virtual environment are not the ones installed there. A ``.pth`` file listing the running
+    interpreter's own site directories appends them to the new venv's ``sys.path``, after its own
+    site-packages, so the wheel installed there wins over any editable install of the package outside
+    (``.pth`` files in appended directories are not processed, so no editable finder is loaded).
+    """
+    target = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                            check=True, capture_output=True, text=True).stdout.strip()
+    outer = dict.fromkeys(sysconfig.get_paths()[key] for key in ("purelib", "platlib"))
+    Path(target, "_outer_dependencies.pth").write_text("".join(f"{path}\n" for path in outer))
+
+
 @pytest.fixture(scope="module")
 def wheel_venv(tmp_path_factory):
-    """A venv (seeing the system site-packages for the heavy dependencies) with the built wheel."""
+    """A fresh venv with the built wheel, seeing the outer environment's dependencies."""
     if shutil.which("git") is None:
         pytest.skip("git is needed to copy the tracked tree")
     work = tmp_path_factory.mktemp("wheel")
@@ -27,8 +43,9 @@ def wheel_venv(tmp_path_factory):
                     str(src)], check=True, capture_output=True)
     wheel = next((work / "dist").glob("actuator_design-*.whl"))
     venv = work / "venv"
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     python = venv / "bin" / "python"
+    _see_outer_dependencies(python)
     subprocess.run([str(python), "-m", "pip", "install", "--no-deps", "--no-index", "-q", str(wheel)],
                    check=True, capture_output=True)
     return python, wheel
