@@ -164,12 +164,13 @@ def test_damper_makes_force_fall_with_velocity(campaign):
 @pytest.fixture(scope="module")
 def assessed():
     from actuator_design.work.demo import demo_campaigns
+    from actuator_design.work.options import FitOptions
     from actuator_design.work.pipeline import PipelineOptions, assess
 
     out = {}
     for c in demo_campaigns():
         variant = c.name.rsplit("-", 1)[-1]
-        out[variant] = assess(c.paths, PipelineOptions(lo_m=c.lo_m, name=c.label, display_names=c.display_names))
+        out[variant] = assess(c.paths, PipelineOptions(fit=FitOptions(lo_m=c.lo_m), name=c.label, display_names=c.display_names))
     return out
 
 

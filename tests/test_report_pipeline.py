@@ -11,6 +11,7 @@ from scipy.optimize import minimize_scalar
 from actuator_design.domain.candidate import Candidate, ForceVelocityParameters, SampledCurve
 from actuator_design.errors import InputFileError, UsageError
 from actuator_design.models import hill_force_normalized
+from actuator_design.work.options import EnvelopeOptions, FitOptions
 from actuator_design.work.pipeline import PipelineOptions, assess, classify, key_findings, peak_power
 from report_inputs import MCKIBBEN, MUSCLE, write_candidate, write_tidy_table
 
@@ -101,7 +102,7 @@ def test_tidy_table_is_fitted_and_points_normalized(tmp_path):
 
 def test_lo_option_is_passed_to_the_fit(tmp_path):
     path = write_tidy_table(tmp_path / "bench.csv", lo_mm=150.0)
-    a = assess([path], PipelineOptions(lo_m=0.140))
+    a = assess([path], PipelineOptions(fit=FitOptions(lo_m=0.140)))
     assert a.fit.force_length.lo_m == 0.140 and a.fit.force_length.lo_source == "given"
 
 
@@ -117,7 +118,7 @@ def test_parts_from_two_files_are_combined(tmp_path):
 
 
 def test_rows_option_derives_the_envelope(tmp_path):
-    a = assess([write_candidate(tmp_path / "m.toml", MUSCLE)], PipelineOptions(rows=("t1-rat1", "t1-cat3")))
+    a = assess([write_candidate(tmp_path / "m.toml", MUSCLE)], PipelineOptions(envelope=EnvelopeOptions(rows=("t1-rat1", "t1-cat3"))))
     assert a.envelope.name == "derived"
     assert {r.id for r in a.envelope.rows} == {"t1-rat1", "t1-cat3"}
 
@@ -151,7 +152,7 @@ def test_each_bench_file_is_hashed_once_and_its_digest_recorded(tmp_path, monkey
 
     digest._sha256_of_version.cache_clear()
     monkeypatch.setattr(hashlib, "file_digest", counting)
-    a = assess(paths, PipelineOptions(lo_m=0.3))
+    a = assess(paths, PipelineOptions(fit=FitOptions(lo_m=0.3)))
     assert sorted(hashed) == sorted(paths)
     for path, record in zip(paths, a.inputs):
         with open(path, "rb") as handle:

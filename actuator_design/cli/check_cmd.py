@@ -7,7 +7,8 @@ from typing import List, Optional, Tuple
 
 import typer
 
-from actuator_design.cli.common import JsonOption, LiteratureOption, console, database, emit_json, split_list
+from actuator_design.cli import options as o
+from actuator_design.cli.common import JsonOption, console, emit_json
 from actuator_design.cli.score_table import criteria_table
 
 _VERDICT_ORDER = {"pass": 0, "incomplete": 1, "fail": 2}
@@ -16,7 +17,7 @@ eccentric branch, physical sanity) and give each a verdict and a 0-100 ranking s
 
 CANDIDATE is a parameter file (.toml/.json with k1, k2, k3 and/or a_rel, b_rel, optional
 eccentric_asymptote), a fit result (.json from `actuator-design fit`), or samples (.csv with
-columns l,f or v,f; dimensional L [mm], V [mm/s], F [N] with --lo-mm/--f0-n/--v0-mm-s or
+columns l,f or v,f; dimensional L [mm], V [mm/s], F [N] with --lo/--f0/--v-lo or
 '# lo_mm = ...' comment lines). Join files into one candidate with '+': fl.csv+fv.csv.
 
 Verdict: pass only when every criterion that applies passed; incomplete when nothing failed but
@@ -56,72 +57,80 @@ def _ranked(scores):
 
 def command(
     candidates: List[str] = typer.Argument(..., metavar="CANDIDATE...", help="Candidate files (see above)."),
-    envelope: Optional[str] = typer.Option(None, "--envelope", metavar="NAME",
-                                           help="klute2002 (default, published eq 3) or all-rows."),
-    rows: Optional[List[str]] = typer.Option(None, "--rows", metavar="IDS",
-                                             help="Derive the envelope from these literature rows "
-                                                  "(comma-separated ids) instead of --envelope."),
-    literature: Optional[List[Path]] = LiteratureOption,
-    precision: str = typer.Option("printed", "--precision", metavar="RULE",
-                                  help="printed (a value meets a bound when it rounds into it at the "
-                                       "bound's printed decimals: 28.23 meets <= 28.2) or exact."),
-    tolerance: float = typer.Option(0.02, "--tolerance", metavar="FLO",
-                                    help="Force tolerance of band and sanity criteria [FLo]."),
-    min_coverage: float = typer.Option(0.9, "--min-coverage", metavar="FRACTION",
-                                       help="Fraction of the operating range that samples, or a fit's measured range, must cover."),
-    peak_margin: float = typer.Option(0.1, "--peak-margin", metavar="L/LO",
-                                      help="How far outside the length range the FL maximum may lie."),
-    eccentric_range: Optional[Tuple[float, float]] = typer.Option(
-        None, "--eccentric-range", metavar="MIN MAX",
-        help="Admissible eccentric asymptote [FLo] (default: the literature range 1.2 1.8)."),
-    lo_mm: Optional[float] = typer.Option(None, "--lo-mm", help="Lo [mm] for dimensional samples."),
-    f0_n: Optional[float] = typer.Option(None, "--f0-n", help="FLo [N] for dimensional samples."),
-    v0_mm_s: Optional[float] = typer.Option(None, "--v0-mm-s", help="VLo [mm/s] for dimensional samples."),
+    envelope: Optional[str] = o.EnvelopeOption,
+    rows: Optional[List[str]] = o.RowsOption,
+    literature: Optional[List[Path]] = o.LiteratureFilesOption,
+    precision: str = o.PrecisionOption,
+    tolerance: float = o.ToleranceOption,
+    min_coverage: float = o.MinCoverageOption,
+    peak_margin: float = o.PeakMarginOption,
+    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
+    lo: Optional[float] = typer.Option(None, "--lo", metavar="MM", help="Lo [mm] for dimensional samples."),
+    f0: Optional[float] = typer.Option(None, "--f0", metavar="N", help="FLo [N] for dimensional samples."),
+    v_lo: Optional[float] = typer.Option(None, "--v-lo", metavar="MM_S", help="VLo [mm/s] for dimensional samples."),
+    old_lo: Optional[float] = typer.Option(None, "--lo-mm", hidden=True, help="Deprecated spelling of --lo."),
+    old_f0: Optional[float] = typer.Option(None, "--f0-n", hidden=True, help="Deprecated spelling of --f0."),
+    old_v_lo: Optional[float] = typer.Option(None, "--v0-mm-s", hidden=True, help="Deprecated spelling of --v-lo."),
     as_json: bool = JsonOption,
 ) -> None:
-    from actuator_design.domain.envelope import envelope_from_selection, get_envelope
-    from actuator_design.errors import UsageError
-    from actuator_design.work.candidate_files import load_candidate_spec
-    from actuator_design.work.compare.score import score_candidate
-    from actuator_design.work.compare.settings import CompareSettings
+    from actuator_design.work.options import PipelineOptions
+    from actuator_design.work.pipeline import check
 
-    if envelope is not None and rows:
-        raise UsageError("give either --envelope or --rows, not both")
-    settings = CompareSettings(precision=precision, tolerance=tolerance, min_coverage=min_coverage,
-                               peak_margin=peak_margin, eccentric_range=eccentric_range)
-    db = database(literature)
-    env = envelope_from_selection(db, ids=split_list(rows)) if rows else get_envelope(envelope or "klute2002", db)
-    scales = {"lo_mm": lo_mm, "f0_n": f0_n, "v0_mm_s": v0_mm_s}
-    loaded = [load_candidate_spec(spec, scales) for spec in candidates]
-    scores = [score_candidate(c, env, settings) for c in loaded]
-    ranked = _ranked(scores)
+    options = PipelineOptions(envelope=o.envelope_options(envelope, rows, literature),
+                              compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
+                                                         eccentric_range))
+    scales = {"lo_mm": _scale("--lo", lo, "--lo-mm", old_lo), "f0_n": _scale("--f0", f0, "--f0-n", old_f0),
+              "v0_mm_s": _scale("--v-lo", v_lo, "--v0-mm-s", old_v_lo)}
+    env, scores = check(candidates, options, scales)
+    ranked = _ranked(list(scores))
     all_pass = all(s.verdict == "pass" for s in scores)
     if as_json:
-        emit_json({"envelope": env.name, "envelope_title": env.title, "settings": settings.to_dict(),
-                   "all_pass": all_pass,
-                   "candidates": [dict(s.to_dict(), rank=i + 1) for i, s in enumerate(ranked)]})
+        emit_json(check_document(env, options.compare, ranked))
     else:
-        out = console()
-        out.print(f"Envelope [bold]{env.name}[/bold]: {env.title}")
-        if env.erratum:
-            out.print(f"Erratum: {env.erratum}")
-        for i, s in enumerate(ranked):
-            _print_score(out, s, i + 1 if len(ranked) > 1 else None)
-        if len(ranked) > 1:
-            from rich.markup import escape
-            from rich.table import Table
-
-            grid = Table(title="Ranking", title_justify="left")
-            for col in ("rank", "candidate", "score", "failed", "not assessed", "verdict"):
-                grid.add_column(escape(col))
-            for i, s in enumerate(ranked):
-                grid.add_row(str(i + 1), s.candidate, f"{s.score:.1f}", str(len(s.failures)),
-                             str(len(s.not_assessed)), s.verdict.upper())
-            out.print(grid)
-            n_pass = sum(s.verdict == "pass" for s in scores)
-            out.print(f"[bold]verdict: {'ALL PASS' if all_pass else f'{n_pass} of {len(scores)} pass'}[/bold]")
+        _print_all(env, ranked, all_pass)
     if not all_pass:
         raise typer.Exit(1)
+
+
+def check_document(env, settings, ranked) -> dict:
+    """The JSON of ``check --json`` (without ``schema_version``), candidates ranked."""
+    return {"envelope": env.name, "envelope_title": env.title, "settings": settings.to_dict(),
+            "all_pass": all(s.verdict == "pass" for s in ranked),
+            "candidates": [dict(s.to_dict(), rank=i + 1) for i, s in enumerate(ranked)]}
+
+
+def _scale(flag: str, value: Optional[float], old_flag: str, old: Optional[float]) -> Optional[float]:
+    """A scale given by its flag or by the deprecated spelling (not both)."""
+    from actuator_design.errors import UsageError
+
+    if old is None:
+        return value
+    if value is not None:
+        raise UsageError(f"give {flag} once ({old_flag} is its deprecated spelling)")
+    o.deprecated(old_flag, flag)
+    return old
+
+
+def _print_all(env, ranked, all_pass: bool) -> None:
+    out = console()
+    out.print(f"Envelope [bold]{env.name}[/bold]: {env.title}")
+    if env.erratum:
+        out.print(f"Erratum: {env.erratum}")
+    for i, s in enumerate(ranked):
+        _print_score(out, s, i + 1 if len(ranked) > 1 else None)
+    if len(ranked) > 1:
+        from rich.markup import escape
+        from rich.table import Table
+
+        grid = Table(title="Ranking", title_justify="left")
+        for col in ("rank", "candidate", "score", "failed", "not assessed", "verdict"):
+            grid.add_column(escape(col))
+        for i, s in enumerate(ranked):
+            grid.add_row(str(i + 1), s.candidate, f"{s.score:.1f}", str(len(s.failures)),
+                         str(len(s.not_assessed)), s.verdict.upper())
+        out.print(grid)
+        n_pass = sum(s.verdict == "pass" for s in ranked)
+        out.print(f"[bold]verdict: {'ALL PASS' if all_pass else f'{n_pass} of {len(ranked)} pass'}[/bold]")
 
 
 command.__doc__ = _HELP

@@ -8,25 +8,20 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.rig_options import (
-    FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
-)
+from actuator_design.cli import options as o
 from actuator_design.formatting import activation_text, fmt
 
 
 def command(
     rigfiles: List[str] = typer.Argument(..., metavar="RIGFILE...", help="Rig files (any format `import` reads)."),
-    protocol: str = typer.Option("auto", "--protocol", metavar="auto|isometric|isotonic|isovelocity",
-                                 help="Protocol of every trial; auto decides per trial from the data."),
-    window: Optional[List[str]] = typer.Option(
-        None, "--window", metavar="T0:T1",
-        help="Explicit window [s]; overrides trial and window detection (repeat for several)."),
-    at_length: Optional[float] = typer.Option(None, "--at-length", metavar="MM",
-                                              help="Length [mm] at which isovelocity ramps are evaluated."),
-    format: Optional[str] = FormatOption,
-    map_items: Optional[List[str]] = MapOption,
-    profile: Optional[Path] = ProfileOption,
-    sheet: Optional[str] = SheetOption,
+    protocol: str = o.ProtocolOption,
+    window: Optional[List[str]] = o.WindowOption,
+    at_length: Optional[float] = o.AtLengthOption,
+    reader: Optional[str] = o.ReaderOption,
+    old_format: Optional[str] = o.OldReaderOption,
+    map_items: Optional[List[str]] = o.MapOption,
+    profile: Optional[Path] = o.ProfileOption,
+    sheet: Optional[str] = o.SheetOption,
     json_out: bool = JsonOption,
     output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="points.csv",
                                           help="Write the points as CSV (units in the column names)."),
@@ -36,17 +31,20 @@ def command(
 
     Trials come from the trial column, the Aurora protocol array or the stim channel; --window overrides.
     Each point keeps its file, trial, protocol, window and diagnostics (noise, drift, passive force).
+    The extraction is the one `fit` and `report` run.
     """
+    from actuator_design.cli.rig_options import split_paths_and_map
     from actuator_design.outputs import check_output_path, write_text_atomic
-    from actuator_design.work.extract import ExtractSettings, points_frame, points_from_rigs
+    from actuator_design.work.bench_fit import extract_points
+    from actuator_design.work.extract import points_frame
+    from actuator_design.work.options import PipelineOptions
 
     paths, items = split_paths_and_map(rigfiles, map_items)
+    options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
+                              extract=o.extract_options(protocol, window, at_length))
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
-    settings = ExtractSettings(at_length_m=None if at_length is None else at_length * 1e-3)
-    rig_profile = profile_with_sheet(profile, sheet)
-    points = points_from_rigs(paths, protocol=protocol, window=window or None, format=format,
-                              mapping=items or None, profile=rig_profile, settings=settings)
+    points = extract_points(paths, options)
     if output is not None:
         write_text_atomic(output, points_frame(points).to_csv(index=False, lineterminator="\n"))
     if json_out:

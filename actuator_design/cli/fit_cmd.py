@@ -7,42 +7,34 @@ from typing import List, Optional
 
 import typer
 
+from actuator_design.cli import options as o
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.rig_options import (
-    FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet,
-)
 from actuator_design.formatting import activation_text, fmt
-
-LAWS = ("force-length", "force-velocity", "both")
 
 
 def command(
-    data: List[Path] = typer.Argument(..., metavar="DATA...",
-                                      help="Tidy tables of points (CSV or parquet, headers like 'length [mm]', "
-                                           "'force [N]', 'velocity [mm/s]', optional 'activation [kPa]', "
-                                           "'trial') or rig recordings (any file `import` reads); "
-                                           "recordings are extracted to steady-state points first."),
-    law: str = typer.Option("both", "--law", metavar="LAW",
-                            help="force-length, force-velocity or both (fit every law the table has rows for)."),
-    lo: Optional[float] = typer.Option(None, "--lo", metavar="MM",
-                                       help="Optimal length Lo [mm]; default: the vertex of the fitted quadratic."),
-    f0: Optional[float] = typer.Option(None, "--f0", metavar="N",
-                                       help="FLo / F0 [N] at the maximal activation; default: fitted."),
-    v_lo: Optional[float] = typer.Option(None, "--v-lo", metavar="MM_S",
-                                         help="VLo [mm/s] for b_rel = b/VLo; default: VLo = fitted V0 "
-                                              "(then b_rel equals a_rel by construction)."),
-    bounds: str = typer.Option("none", "--bounds", metavar="ENVELOPE",
-                               help="none or an envelope name (klute2002: eq 3, erratum applied), "
-                                    "applied at the maximal activation."),
-    isometric_below: float = typer.Option(0.1, "--isometric-below", metavar="MM_S",
-                                          help="Rows with |velocity| up to this are isometric."),
+    data: List[str] = typer.Argument(..., metavar="DATA...",
+                                     help="Tidy tables of points (CSV or parquet, headers like 'length [mm]', "
+                                          "'force [N]', 'velocity [mm/s]', optional 'activation [kPa]', "
+                                          "'trial') or rig recordings (any file `import` reads); "
+                                          "recordings are extracted to steady-state points first."),
+    law: str = o.LawOption,
+    lo: Optional[float] = o.LoOption,
+    f0: Optional[float] = o.F0Option,
+    v_lo: Optional[float] = o.VLoOption,
+    bounds: str = o.BoundsOption,
+    isometric_below: float = o.IsometricBelowOption,
+    protocol: str = o.ProtocolOption,
+    window: Optional[List[str]] = o.WindowOption,
+    at_length: Optional[float] = o.AtLengthOption,
+    reader: Optional[str] = o.ReaderOption,
+    old_format: Optional[str] = o.OldReaderOption,
+    map_items: Optional[List[str]] = o.MapOption,
+    profile: Optional[Path] = o.ProfileOption,
+    sheet: Optional[str] = o.SheetOption,
     output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="FIT.json",
-                                          help="Write the fit as JSON (loadable by `check`)."),
+                                          help="Write the fit as JSON (loadable by `check` and `report`)."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
-    format: Optional[str] = FormatOption,
-    map_items: Optional[List[str]] = MapOption,
-    profile: Optional[Path] = ProfileOption,
-    sheet: Optional[str] = SheetOption,
     as_json: bool = JsonOption,
 ) -> None:
     """Fit the force-length law (eq 1) and Hill's force-velocity law (eq 2) to bench data.
@@ -50,74 +42,43 @@ def command(
     The laws are those of Klute, Czerniecki & Hannaford (2002); fits are convex, from sufficient
     statistics, with the force-velocity fit refined to the force residual.
 
-    A single tidy table of points is streamed in chunks straight to the sufficient statistics. Rig
-    recordings (tables with a time column) and several files go through the same chain as `report`:
-    each file is read, its trials' steady-state points are extracted (isometric plateaus with passive
-    force subtracted, quick-release velocities; see `extract`), and all points are fitted together;
-    the JSON then lists every point with its file, trial, protocol and window under "points".
+    The same stages as `report` (load, extract, fit): a table of points is streamed in chunks
+    straight to the sufficient statistics; a rig recording (a table with a time column) has its
+    trials' steady-state points extracted first (isometric plateaus with passive force subtracted,
+    quick-release velocities; see `extract`); all rows of all files are fitted together. The fit
+    owns its points: the JSON lists them under "points", with the measured force-velocity samples
+    the comparator scores, so `check FIT.json` gives the verdict `report` gives.
 
     Rows: force-length uses isometric rows (no velocity column, or |velocity| <= --isometric-below);
     force-velocity uses rows with a velocity (V >= 0 for Hill's law, isometric rows anchoring F0;
     V < 0 for the eccentric asymptote), leaving out isometric rows farther than 2 % from Lo. With an
     activation column each level is fitted and the highest counts as maximal; --f0, --v-lo and
-    --bounds apply to that level. Exit codes: 0 ok, 3 bad input, 4 fit failure, 5 output not written.
+    --bounds apply to that level. When Hill's law cannot be fitted with --law both, the force-length
+    fit is kept and a note says why. Exit codes: 0 ok, 2 usage, 3 bad input, 4 fit failure,
+    5 output not written.
     """
-    from actuator_design.errors import UsageError
+    from actuator_design.cli.rig_options import split_paths_and_map
     from actuator_design.outputs import check_output_path, write_text_atomic
+    from actuator_design.work.options import PipelineOptions
 
-    if law not in LAWS:
-        raise UsageError(f"--law must be one of {', '.join(LAWS)}, not {law!r}")
-    for name, value in (("--lo", lo), ("--f0", f0), ("--v-lo", v_lo)):
-        if value is not None and not value > 0:
-            raise UsageError(f"{name} must be a positive number, not {value:g}")
-    if not isometric_below >= 0:
-        raise UsageError(f"--isometric-below must be >= 0 mm/s, not {isometric_below:g}")
+    paths, items = split_paths_and_map(data, map_items)
+    options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
+                              extract=o.extract_options(protocol, window, at_length),
+                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below))
     if output is not None:
-        check_output_path(output, inputs=data, force=force)
+        check_output_path(output, inputs=paths, force=force)
 
     import json
 
-    from actuator_design.work.fitting.table import fit_table
-    from actuator_design.work.rigs import iter_bench_arrays
+    from actuator_design.work.bench_fit import fit_bench
 
-    mapping = map_items or None
-    rig_profile = profile_with_sheet(profile, sheet)
-    fit_bounds = None if bounds.strip().lower() == "none" else bounds
-    lo_m = None if lo is None else lo / 1e3
-    v_lo_m_s = None if v_lo is None else v_lo / 1e3
-    points = None
-    first = iter_bench_arrays(data[0], format=format, mapping=mapping, profile=rig_profile)
-    head = next(iter(first), None)
-    if len(data) == 1 and head is not None and "time" not in head.columns:
-        chunks = _chain(head, first)
-        report = fit_table(chunks, law=law, lo=lo_m, f0=f0, v_lo=v_lo_m_s, bounds=fit_bounds,
-                           isometric_velocity=isometric_below / 1e3, source=str(data[0]))
-    else:
-        from actuator_design.work.pipeline import PipelineOptions, fit_bench
-
-        options = PipelineOptions(bounds=fit_bounds, lo_m=lo_m, f0_n=f0, v_lo_m_s=v_lo_m_s, law=law,
-                                  rig_format=format, rig_mapping=mapping, rig_profile=rig_profile)
-        bench = fit_bench(list(data), options)
-        report, points = bench.fit, bench.points
-        if bench.notes:
-            from dataclasses import replace
-
-            report = replace(report, notes=tuple(report.notes) + tuple(bench.notes))
-    doc = report.to_dict()
-    if points is not None:
-        doc["points"] = [p.to_dict() for p in points]
+    doc = fit_bench(paths, options).fit.to_dict()
     if output is not None:
         write_text_atomic(output, json.dumps(doc, indent=2, ensure_ascii=False, allow_nan=False) + "\n")
     if as_json:
         emit_json(doc)
         return
     _print_human(doc, output)
-
-
-def _chain(head, rest):
-    """Yield ``head`` and then the remaining chunks of the same iterator."""
-    yield head
-    yield from rest
 
 
 def _print_human(doc: dict, output: Optional[Path]) -> None:

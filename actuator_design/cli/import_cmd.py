@@ -9,8 +9,9 @@ import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
 from actuator_design.cli.rig_options import (
-    FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
+    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
 )
+from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
 
 
 def command(
@@ -18,7 +19,8 @@ def command(
                                           help="Rig files; several become trials 1, 2, ... of one table."),
     output: Path = typer.Option(..., "--output", "-o", metavar="OUT",
                                 help="Tidy table to write: OUT.parquet or OUT.csv."),
-    format: Optional[str] = FormatOption,
+    reader: Optional[str] = ReaderOption,
+    old_format: Optional[str] = OldReaderOption,
     map_items: Optional[List[str]] = MapOption,
     profile: Optional[Path] = ProfileOption,
     sheet: Optional[str] = SheetOption,
@@ -31,6 +33,7 @@ def command(
     """Import rig data into one validated tidy table in SI units (time s, length m, force N, velocity m/s,
     activation in the SI unit of its kind), with provenance metadata. Inputs are never modified or
     overwritten; outputs are written atomically."""
+    format = reader_name(reader, old_format)
     from actuator_design.errors import UsageError
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.rigs.bench import import_to_file

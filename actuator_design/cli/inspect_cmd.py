@@ -9,14 +9,16 @@ import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
 from actuator_design.cli.rig_options import (
-    FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
+    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
 )
+from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
 from actuator_design.formatting import fmt
 
 
 def command(
     arguments: List[str] = typer.Argument(..., metavar="RIGFILE", help="The rig file to inspect."),
-    format: Optional[str] = FormatOption,
+    reader: Optional[str] = ReaderOption,
+    old_format: Optional[str] = OldReaderOption,
     map_items: Optional[List[str]] = MapOption,
     profile: Optional[Path] = ProfileOption,
     sheet: Optional[str] = SheetOption,
@@ -24,6 +26,7 @@ def command(
 ) -> None:
     """Show the detected format, channels with units, sample rate, duration, protocol and the mapping
     that import would apply. Nothing is written; the file is not modified."""
+    format = reader_name(reader, old_format)
     from actuator_design.errors import UsageError
     from actuator_design.work.rigs import inspect_rig
 

@@ -114,8 +114,13 @@ def main(argv: list[str] | None = None) -> int:
 
 def _run(args: list[str], debug: bool) -> int:
     """Run the app on ``args`` and map what it raises to an exit code (see :func:`main`)."""
+    from actuator_design.cli.options import DEPRECATIONS
+
+    DEPRECATIONS.clear()
     try:
         result = app(args=args, prog_name="actuator-design", standalone_mode=False)
+        for note in DEPRECATIONS:
+            typer.echo(note, err=True)
     except ActuatorDesignError as exc:
         if debug:
             raise

@@ -4,25 +4,18 @@ from __future__ import annotations
 
 import shlex
 from pathlib import Path
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 import typer
 
-from actuator_design.cli.common import JsonOption, LiteratureOption, emit_json
+from actuator_design.cli import options as o
+from actuator_design.cli.common import JsonOption, emit_json
 
 DEFAULT_DIR = Path("reports")
 
 FormatOption = typer.Option("html,pdf", "--format", metavar="FORMATS",
-                            help="Comma-separated: html, pdf or html,pdf.")
+                            help="Output formats, comma-separated: html, pdf or html,pdf.")
 TitleOption = typer.Option(None, "--title", metavar="TEXT", help="Report title (default: from the candidate).")
-EnvelopeOption = typer.Option("klute2002", "--envelope", metavar="NAME",
-                              help="klute2002 (published eq 3, erratum applied) or all-rows.")
-RowsOption = typer.Option(None, "--rows", metavar="IDS",
-                          help="Derive the envelope from these literature rows (comma-separated ids, "
-                               "e.g. t1-rat1,t2-rat1); overrides --envelope.")
-BoundsOption = typer.Option("none", "--bounds", metavar="ENVELOPE",
-                            help="Bounds for fitting bench data: none (default: let the data speak) or "
-                                 "klute2002.")
 StrictOption = typer.Option(False, "--strict",
                             help="Exit with code 1 when the verdict is not pass (the report is still written).")
 
@@ -31,31 +24,24 @@ def _command_line(name: str, args: list[str]) -> str:
     return shlex.join(["actuator-design", name, *args])
 
 
-def _run(inputs: list[Path], out_base: Path, *, formats: str, title: Optional[str], envelope: str,
-         rows: Optional[List[str]], bounds: str, literature, force: bool, command: str,
-         lo_m: Optional[float] = None, f0_n: Optional[float] = None, v_lo_m_s: Optional[float] = None,
-         name: Optional[str] = None, display_names: dict | None = None, label: str = "report") -> dict:
+def _run(inputs: list[Path], out_base: Path, options, *, formats: str, force: bool, command: str,
+         label: str = "report") -> dict:
     """Check the destinations, assess, render in memory, then write every file at once."""
-    from actuator_design.cli.common import split_list
     from actuator_design.report.render import (
         check_report_paths, output_paths, parse_formats, render_report, report_meta, write_report,
     )
-    from actuator_design.work.pipeline import PipelineOptions, assess
+    from actuator_design.work.pipeline import assess
 
     wanted = parse_formats(formats)
     paths = output_paths(out_base, wanted)
     check_report_paths(paths, inputs=inputs, force=force)
     meta = report_meta(command)
-    options = PipelineOptions(envelope=envelope, rows=tuple(split_list(rows)) if rows else None,
-                              literature=tuple(literature or ()),
-                              bounds=None if bounds.strip().lower() == "none" else bounds,
-                              lo_m=lo_m, f0_n=f0_n, v_lo_m_s=v_lo_m_s, name=name, title=title, display_names=display_names or {})
     assessment = assess(inputs, options)
     documents = render_report(assessment, meta, wanted)
     written = write_report(documents, paths)
     return {"name": label, "files": [str(p) for p in written], "verdict": assessment.verdict,
             "score": assessment.score.score, "candidate": assessment.candidate.name,
-            "findings": [f.to_dict() for f in assessment.findings]}
+            "findings": [f.to_dict() for f in assessment.findings], "assessment": assessment.to_dict()}
 
 
 def _call(job):
@@ -81,65 +67,97 @@ def _exit(results: list[dict], strict: bool) -> None:
 
 
 def command(
-    inputs: List[Path] = typer.Argument(..., metavar="INPUT...",
-                                        help="Rig files or a tidy table (fitted first), a fit JSON, or candidate "
-                                             "files (parameters .toml/.json, samples .csv)."),
+    ctx: typer.Context,
+    inputs: List[str] = typer.Argument(..., metavar="INPUT...",
+                                       help="Rig files or a tidy table (fitted first), a fit JSON, or candidate "
+                                            "files (parameters .toml/.json, samples .csv)."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="reports/NAME",
                                           help="Output base name; writes NAME.html and NAME.pdf "
                                                "(default: reports/<first input's stem>)."),
     formats: str = FormatOption,
     title: Optional[str] = TitleOption,
-    envelope: str = EnvelopeOption,
-    rows: Optional[List[str]] = RowsOption,
-    bounds: str = BoundsOption,
-    lo: Optional[float] = typer.Option(None, "--lo", metavar="MM",
-                                       help="Optimal length Lo [mm] for fitting bench data; default: the vertex "
-                                            "of the fitted quadratic (needed when force rises monotonically)."),
-    f0: Optional[float] = typer.Option(None, "--f0", metavar="N", help="FLo [N] for fitting; default: fitted."),
-    v_lo: Optional[float] = typer.Option(None, "--v-lo", metavar="MM_S",
-                                         help="VLo [mm/s] for b_rel = b/VLo; default: the fitted V0."),
-    literature: Optional[List[Path]] = LiteratureOption,
+    envelope: Optional[str] = o.EnvelopeOption,
+    rows: Optional[List[str]] = o.RowsOption,
+    literature: Optional[List[Path]] = o.LiteratureFilesOption,
+    precision: str = o.PrecisionOption,
+    tolerance: float = o.ToleranceOption,
+    min_coverage: float = o.MinCoverageOption,
+    peak_margin: float = o.PeakMarginOption,
+    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
+    law: str = o.LawOption,
+    lo: Optional[float] = o.LoOption,
+    f0: Optional[float] = o.F0Option,
+    v_lo: Optional[float] = o.VLoOption,
+    bounds: str = o.BoundsOption,
+    isometric_below: float = o.IsometricBelowOption,
+    protocol: str = o.ProtocolOption,
+    window: Optional[List[str]] = o.WindowOption,
+    at_length: Optional[float] = o.AtLengthOption,
+    reader: Optional[str] = o.ReaderOption,
+    map_items: Optional[List[str]] = o.MapOption,
+    profile: Optional[Path] = o.ProfileOption,
+    sheet: Optional[str] = o.SheetOption,
     force: bool = typer.Option(False, "--force", help="Replace existing report files."),
     strict: bool = StrictOption,
     as_json: bool = JsonOption,
 ) -> None:
     """Write a design report (self-contained HTML and PDF) for one candidate actuator.
 
-    Sections: summary (verdict, score, key findings), force-length and force-velocity figures after
-    Klute et al. (2002) Figs. 2 and 3 with the power curve, tables (parameters against bounds, every
-    criterion, fit quality), data and provenance, references, reproducibility. Both files are built
-    in memory and replace existing ones only together and only on success. Set SOURCE_DATE_EPOCH
-    for byte-identical reruns. Exit codes: 0 written, 1 verdict not pass with --strict, 2 usage,
-    3 bad input, 4 fit failure, 5 output cannot be written.
+    The same stages and options as `fit` + `check` (load, extract, fit, score), so the report's
+    verdict, score and criteria are theirs. Sections: summary (verdict, score, key findings),
+    force-length and force-velocity figures after Klute et al. (2002) Figs. 2 and 3 with the power
+    curve, tables (parameters against bounds, every criterion, fit quality), data and provenance,
+    references, reproducibility. Both files are built in memory and replace existing ones only
+    together and only on success. Set SOURCE_DATE_EPOCH for byte-identical reruns. --json prints the
+    assessment (and nothing else) on stdout. Exit codes: 0 written, 1 verdict not pass with --strict,
+    2 usage, 3 bad input, 4 fit failure, 5 output cannot be written.
     """
-    args = [str(p) for p in inputs]
-    if output is not None:
-        args += ["-o", str(output)]
-    args += ["--format", formats, "--envelope", envelope]
-    for item in rows or ():
-        args += ["--rows", item]
-    for item in literature or ():
-        args += ["--literature", str(item)]
-    if bounds != "none":
-        args += ["--bounds", bounds]
-    from actuator_design.errors import UsageError
+    from actuator_design.cli.rig_options import split_paths_and_map
+    from actuator_design.work.options import PipelineOptions
 
-    for flag, value in (("--lo", lo), ("--f0", f0), ("--v-lo", v_lo)):
-        if value is not None:
-            if not value > 0:
-                raise UsageError(f"{flag} must be a positive number, not {value:g}")
-            args += [flag, f"{value:g}"]
-    if title is not None:
-        args += ["--title", title]
+    paths, items = split_paths_and_map(inputs, map_items)
+    options = PipelineOptions(rig=o.rig_options(reader, items, profile, sheet),
+                              extract=o.extract_options(protocol, window, at_length),
+                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below),
+                              envelope=o.envelope_options(envelope, rows, literature),
+                              compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
+                                                         eccentric_range),
+                              title=title)
     base = output
     if base is None:
         DEFAULT_DIR.mkdir(exist_ok=True)
-        base = DEFAULT_DIR / inputs[0].stem
-    result = _run(list(inputs), base, formats=formats, title=title, envelope=envelope, rows=rows,
-                  bounds=bounds, literature=literature, force=force, command=_command_line("report", args),
-                  lo_m=None if lo is None else lo / 1e3, f0_n=f0, v_lo_m_s=None if v_lo is None else v_lo / 1e3)
+        base = DEFAULT_DIR / paths[0].stem
+    result = _run(paths, base, options, formats=formats, force=force,
+                  command=_command_line("report", _invocation(ctx)))
     _print([result], as_json)
     _exit([result], strict)
+
+
+def _invocation(ctx: typer.Context) -> list[str]:
+    """The run's arguments rebuilt from the parsed options (for the report's reproducibility section):
+    the inputs, then every option that shapes the content and differs from its default, by its long
+    name (``--force``, ``--json`` and ``--strict`` do not change the report, so reruns stay identical)."""
+    args: list[str] = []
+    for param in ctx.command.params:
+        if param.name in ("force", "as_json", "strict"):
+            continue
+        value = ctx.params.get(param.name)
+        if param.param_type_name == "argument":
+            args.extend(str(v) for v in value or ())
+            continue
+        if value is None or value == param.default or (param.multiple and not value):
+            continue
+        flag = max(param.opts, key=len)
+        if isinstance(value, bool):
+            args.append(flag)
+        elif param.multiple:
+            for item in value:
+                args += [flag, str(item)]
+        elif isinstance(value, tuple):
+            args += [flag, *(f"{v:g}" if isinstance(v, float) else str(v) for v in value)]
+        else:
+            args += [flag, f"{value:g}" if isinstance(value, float) else str(value)]
+    return args
 
 
 def demo(
@@ -156,6 +174,7 @@ def demo(
     replacing the previous demo reports. Exit codes as for `report`.
     """
     from actuator_design.work.demo import demo_campaigns
+    from actuator_design.work.options import FitOptions, PipelineOptions
 
     import os
     from concurrent.futures import ProcessPoolExecutor
@@ -163,9 +182,10 @@ def demo(
 
     output.mkdir(parents=True, exist_ok=True)
     args = ["-o", str(output), "--format", formats]
-    jobs = [partial(_run, list(c.paths), output / c.name, formats=formats, title=c.title, envelope="klute2002",
-                    rows=None, bounds="none", literature=None, force=True, command=_command_line("demo", args),
-                    lo_m=c.lo_m, name=c.label, display_names=c.display_names, label=c.name)
+    jobs = [partial(_run, list(c.paths), output / c.name,
+                    PipelineOptions(fit=FitOptions(lo_m=c.lo_m), name=c.label, title=c.title,
+                                    display_names=c.display_names),
+                    formats=formats, force=True, command=_command_line("demo", args), label=c.name)
             for c in demo_campaigns()]
     workers = min(len(jobs), os.cpu_count() or 1)
     if workers > 1:

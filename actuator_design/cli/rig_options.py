@@ -1,4 +1,7 @@
-"""Options shared by the rig commands: format, channel mapping, rig profile, worksheet (stdlib + typer)."""
+"""Options shared by the rig commands: channel mapping, rig profile, worksheet (stdlib + typer).
+
+The whole option vocabulary, the reader included, is in :mod:`actuator_design.cli.options`.
+"""
 
 from __future__ import annotations
 
@@ -8,10 +11,6 @@ from typing import List, Optional
 
 import typer
 
-FormatOption = typer.Option(
-    None, "--format", "-f", metavar="FORMAT",
-    help="Reader to use instead of detection: aurora_ddf, csv_generic, bluehill_csv, xlsx, tdms, parquet "
-         "(aliases: aurora, csv, bluehill, excel, labview).")
 MapOption = typer.Option(
     None, "--map", "-m", metavar="COLUMN=CHANNEL",
     help="Map a rig channel to a tidy column (time, length, force, velocity, activation, stim, trial); "

@@ -210,6 +210,20 @@ class SampledCurve:
                 "samples": [[float(a), float(b)] for a, b in zip(self.x, self.f)]}
 
 
+def _finite_range(value) -> tuple[float, float] | None:
+    """``value`` as an increasing pair of finite floats, or None."""
+    if value is None:
+        return None
+    low, high = (float(v) for v in value)
+    return (low, high) if math.isfinite(low) and math.isfinite(high) and low < high else None
+
+
+def _set_scale(scales: dict, key: str, value, factor: float) -> None:
+    """Record ``value * factor`` under ``key`` unless the key is set or the value is not finite."""
+    if value is not None and math.isfinite(value) and key not in scales:
+        scales[key] = float(value) * factor
+
+
 ForceLengthPart = ForceLengthParameters | SampledCurve
 ForceVelocityPart = ForceVelocityParameters | SampledCurve
 
@@ -270,6 +284,42 @@ class Candidate:
     def force_velocity_curve(self) -> ForceVelocityPart | None:
         """The force-velocity curve the band criteria judge: the measured samples, else the part."""
         return self.force_velocity_samples if self.force_velocity_samples is not None else self.force_velocity
+
+    @classmethod
+    def from_fit(cls, report, *, name: str, sources=()) -> "Candidate":
+        """The candidate a fit describes: its parameters, the ranges they rest on, its measured samples.
+
+        Parameters
+        ----------
+        report : FitReport
+            A fit (:class:`~actuator_design.domain.fit_result.FitReport`); its maximal-level parts become
+            the candidate's parts. The force-length part is valid over the measured lengths
+            ``[L_min/Lo, L_max/Lo]``; the force-velocity part over ``[0, V_max/VLo]`` (``v = 0`` is
+            anchored by the normalization ``f(0) = 1``), with the eccentric asymptote when one was fitted.
+            The fit's measured force-velocity samples, when it has them, are what the comparator scores.
+        name : str
+            Candidate name.
+        sources : sequence of str
+            The files the fit was made from.
+        """
+        fl, fv = report.force_length, report.force_velocity
+        parts, scales = {}, {}
+        if fl is not None:
+            valid = _finite_range(fl.length_range)
+            parts["force_length"] = ForceLengthParameters(
+                fl.k1, fl.k2, fl.k3, valid_range=valid if valid is not None and valid[0] > 0 else None)
+            _set_scale(scales, "lo_mm", fl.lo_m, 1e3)
+            _set_scale(scales, "f0_n", fl.f0_n, 1.0)
+        if fv is not None:
+            measured = _finite_range(fv.velocity_range)
+            asymptote = None if fv.eccentric is None else fv.eccentric.asymptote
+            parts["force_velocity"] = ForceVelocityParameters(
+                fv.a_rel, fv.b_rel, eccentric_asymptote=asymptote,
+                valid_range=(0.0, measured[1]) if measured is not None and measured[1] > 0 else None)
+            _set_scale(scales, "f0_n", fv.refined.f0_n, 1.0)
+            _set_scale(scales, "v0_mm_s", fv.refined.v0_m_s, 1e3)
+        return cls(name=name, sources=tuple(str(s) for s in sources), scales=scales,
+                   force_velocity_samples=report.force_velocity_samples, **parts)
 
     def combined(self, other: "Candidate", name: str | None = None) -> "Candidate":
         """Join two candidates' parts; a part given by both is an error."""

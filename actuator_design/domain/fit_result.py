@@ -13,7 +13,16 @@ Dict layout (``schema_version`` 1)::
      "force_velocity": {a_rel, b_rel, a_n, b_mm_s, f0_n, v0_mm_s, velocity_range_mm_s, velocity_range,
                         rms, rms_n, r2, n, status, active_bounds, algebraic, refined, eccentric, ...} | null,
      "activation": {"maximal": x, "levels": [{"activation": x, "force_length": ..., "force_velocity": ...}]} | null,
-     "notes": [...]}
+     "notes": [...],
+     "points": [{protocol, role, source, trial, window_s, length_mm, force_n, velocity_mm_s, ...}] | null,
+     "force_velocity_samples": {"kind": "sampled", "curve": "force_velocity", "samples": [[v, f], ...],
+                                "scales": {...}, ...} | null}
+
+``points`` are the extracted points a fit of rig recordings rests on
+(:class:`~actuator_design.domain.points.BenchPoint`), and ``force_velocity_samples`` the measured
+force-velocity curve built from them, which the comparator scores; both are null for a fit of a
+table of points. They are read back with the fit, so ``check FIT.json`` scores exactly what
+``report`` scores.
 
 ``rms`` is the residual RMS of the normalized force (F/FLo) and ``rms_n`` the same in newtons.
 ``length_range`` is the measured length range normalized, ``[L_min/Lo, L_max/Lo]``, and
@@ -479,6 +488,8 @@ class FitReport:
     activation_unit: str | None = None
     source: str | None = None
     notes: tuple = ()
+    points: tuple | None = None
+    force_velocity_samples: object = None
 
     def to_dict(self) -> dict:
         activation = None
@@ -488,7 +499,10 @@ class FitReport:
         return {"schema_version": SCHEMA_VERSION, "kind": "fit", "source": self.source,
                 "force_length": None if self.force_length is None else self.force_length.to_dict(),
                 "force_velocity": None if self.force_velocity is None else self.force_velocity.to_dict(),
-                "activation": activation, "notes": list(self.notes)}
+                "activation": activation, "notes": list(self.notes),
+                "points": None if self.points is None else [p.to_dict() for p in self.points],
+                "force_velocity_samples": (None if self.force_velocity_samples is None
+                                           else self.force_velocity_samples.to_dict())}
 
     @classmethod
     def from_dict(cls, data: dict, *, source=None) -> "FitReport":
@@ -512,10 +526,31 @@ class FitReport:
                 None if data.get("force_velocity") is None else ForceVelocityFit.from_dict(data["force_velocity"]),
                 tuple(LevelFit.from_dict(level) for level in activation.get("levels", ())),
                 None if activation.get("maximal") is None else float(activation["maximal"]),
-                activation.get("unit"), data.get("source"), tuple(data.get("notes", ())))
+                activation.get("unit"), data.get("source"), tuple(data.get("notes", ())),
+                _points_from_list(data.get("points")), samples_from_dict(data.get("force_velocity_samples")))
         except (KeyError, TypeError, ValueError) as exc:
             raise InputFileError(f"fit result is incomplete or malformed ({type(exc).__name__}: {exc}); "
                                  "rewrite it with `actuator-design fit -o`", source=source) from None
+
+
+def _points_from_list(items) -> tuple | None:
+    """The ``points`` list of a fit document as BenchPoints (None when absent)."""
+    if items is None:
+        return None
+    from actuator_design.domain.points import BenchPoint
+
+    return tuple(BenchPoint.from_dict(item) for item in items)
+
+
+def samples_from_dict(data):
+    """The ``force_velocity_samples`` of a fit document as a SampledCurve (None when absent)."""
+    if data is None:
+        return None
+    from actuator_design.domain.candidate import SampledCurve
+
+    pairs = data["samples"]
+    return SampledCurve(data["curve"], [float(v) for v, _ in pairs], [float(f) for _, f in pairs],
+                        source=data.get("source"), scales=dict(data.get("scales") or {}))
 
 
 def load_fit_json(path) -> FitReport:

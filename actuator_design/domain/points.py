@@ -103,3 +103,19 @@ class BenchPoint:
                 "activation_unit": self.activation_unit, "total_force_n": _num(self.total_force_n),
                 "passive_force_n": _num(self.passive_force_n), "detection": self.detection,
                 "diagnostics": _plain(self.diagnostics)}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "BenchPoint":
+        """Rebuild a point from :meth:`to_dict` output (as stored in a fit JSON)."""
+        def si(key, scale):
+            value = data.get(key)
+            return None if value is None else float(value) / scale
+
+        window = data.get("window_s") or (None, None)
+        return cls(protocol=data["protocol"], role=data["role"], source=data["source"], trial=data["trial"],
+                   window_s=tuple(float("nan") if t is None else float(t) for t in window),
+                   length_m=si("length_mm", 1e3), force_n=si("force_n", 1.0),
+                   velocity_m_s=si("velocity_mm_s", 1e3), activation=si("activation", 1.0),
+                   activation_unit=data.get("activation_unit"), total_force_n=si("total_force_n", 1.0),
+                   passive_force_n=si("passive_force_n", 1.0), detection=data.get("detection", ""),
+                   diagnostics=dict(data.get("diagnostics") or {}))

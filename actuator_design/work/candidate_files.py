@@ -413,7 +413,22 @@ def candidate_from_mapping(doc: Mapping, *, source, name: str, base: Path = Path
                               "found; see 'actuator-design check --help' for the file formats", source=source)
     label = doc.get("name") if isinstance(doc.get("name"), str) else name
     return Candidate(name=label, force_length=parts.get(FORCE_LENGTH),
-                     force_velocity=parts.get(FORCE_VELOCITY), sources=(str(source),), scales=merged)
+                     force_velocity=parts.get(FORCE_VELOCITY), sources=(str(source),), scales=merged,
+                     force_velocity_samples=_fit_samples(doc, source) if is_fit else None)
+
+
+def _fit_samples(doc: Mapping, source):
+    """The measured force-velocity samples a fit document owns (``fit -o`` of recordings), or None.
+
+    They are what ``report`` scores for such a fit, so ``check FIT.json`` scores them too.
+    """
+    from actuator_design.domain.fit_result import samples_from_dict
+
+    try:
+        return samples_from_dict(doc.get("force_velocity_samples"))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValidationError(f"force_velocity_samples is malformed ({type(exc).__name__}); rewrite the fit "
+                              "with `actuator-design fit -o`", source=source, where="force_velocity_samples") from None
 
 
 def load_candidate(path, scales: Mapping[str, float] | None = None) -> Candidate:

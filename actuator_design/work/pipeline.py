@@ -1,7 +1,12 @@
 """One pipeline from input files to an :class:`~actuator_design.domain.assessment.Assessment`.
 
-Shared by the ``report`` and ``demo`` commands (and usable by any other face): inputs in, fits,
-candidate, score, peak power, key findings and provenance out. Nothing is written.
+The stages every face runs (CLI commands, the report, the Python API), with the options of
+:mod:`actuator_design.work.options`: load, extract and fit (:func:`~actuator_design.work.bench_fit.fit_bench`),
+score (:func:`score`, :func:`check`) and assess (:func:`assess`: inputs in; fits, candidate, score,
+peak power, key findings and provenance out). Nothing is written; rendering is the faces' job.
+A fit becomes a candidate by :meth:`~actuator_design.domain.candidate.Candidate.from_fit`, the same
+for a fit made in this run and one read from ``fit -o``'s JSON, so ``report`` and ``fit`` + ``check``
+give the same verdict, score and criteria.
 
 How inputs are read
 -------------------
@@ -13,11 +18,9 @@ Each path is classified by its content and suffix:
 - ``.csv``/``.tsv``/``.txt`` whose header holds only normalized curve columns (``l``, ``f``, ``v``,
   ``L/Lo``, ``F/FLo``, ``V/VLo``) or whose comment lines state scales (``# lo_mm = …``) —
   sampled candidate curves;
-- anything else — bench data: a tidy table or any rig file the importer reads. All bench files
-  are read (:func:`actuator_design.work.rigs.read_bench`); a recording with a ``time`` column has
-  its steady-state points extracted per trial (:mod:`actuator_design.work.extract`), a table
-  without one is taken as points; all points are fitted together
-  (:func:`actuator_design.work.fitting.table.fit_table`).
+- anything else — bench data: a tidy table or any rig file the importer reads, loaded, extracted
+  and fitted together by :func:`actuator_design.work.bench_fit.fit_bench` (the same stage ``fit``
+  runs).
 
 The parts found are joined into one candidate (a force-length part from one file and a
 force-velocity part from another); two sources of the same part are an error.
@@ -40,7 +43,6 @@ import json
 import math
 import os
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -52,64 +54,19 @@ from actuator_design.domain.assessment import (
     InputFile,
     MeasuredPoints,
     PeakPower,
-    TrialTrace,
 )
 from actuator_design.domain.candidate import Candidate, ForceVelocityParameters, SampledCurve
-from actuator_design.domain.envelope import Envelope, envelope_from_selection, get_envelope
+from actuator_design.domain.envelope import Envelope
 from actuator_design.domain.fit_result import FitReport
 from actuator_design.domain.score import Score
 from actuator_design.digest import file_sha256
-from actuator_design.errors import FitError, InputFileError, UsageError
+from actuator_design.errors import InputFileError, UsageError
+from actuator_design.work.options import DEFAULT_ISOMETRIC_VELOCITY, PipelineOptions
 
 SAMPLE_COLUMNS = {"l", "f", "v", "l/lo", "f/flo", "v/vlo"}
 _SCALE_COMMENT = re.compile(r"^\s*#\s*(lo_mm|f0_n|v0_mm_s)\s*[=:]", re.M)
 #: How many findings the summary shows.
 N_FINDINGS = 3
-
-
-@dataclass(frozen=True)
-class PipelineOptions:
-    """Options of an assessment run.
-
-    Attributes
-    ----------
-    envelope : str
-        Envelope name (``klute2002`` or ``all-rows``); ignored when ``rows`` is given.
-    rows : tuple of str or None
-        Literature row ids to derive the envelope from.
-    literature : tuple of path-like
-        Extra literature CSV files.
-    bounds : str or None
-        Bounds for the fits (``None``: unconstrained, so the data speak; ``"klute2002"``: eq 3).
-    lo_m, f0_n, v_lo_m_s : float or None
-        Lo [m], FLo [N] and VLo [m/s] for the fits of bench data (see
-        :func:`actuator_design.work.fitting.table.fit_table`); None: fitted.
-    name : str or None
-        Candidate name; default from the first file.
-    title : str or None
-        Report title; default from the candidate name.
-    display_names : Mapping[str, str]
-        Path -> the name to show for it (e.g. ``data/bench/x.csv`` for a bundled file).
-    law : str
-        Laws to fit to bench data: ``"both"``, ``"force-length"`` or ``"force-velocity"``.
-    rig_format, rig_mapping, rig_profile
-        Reader overrides passed to :func:`actuator_design.work.rigs.read_bench` for every bench file.
-    """
-
-    envelope: str = "klute2002"
-    rows: tuple[str, ...] | None = None
-    literature: tuple = ()
-    bounds: str | None = None
-    lo_m: float | None = None
-    f0_n: float | None = None
-    v_lo_m_s: float | None = None
-    law: str = "both"
-    rig_format: str | None = None
-    rig_mapping: object = None
-    rig_profile: object = None
-    name: str | None = None
-    title: str | None = None
-    display_names: Mapping[str, str] = field(default_factory=dict)
 
 
 def _sha256(path: Path) -> tuple[str, int]:
@@ -129,37 +86,44 @@ def _head_text(path: Path, limit: int = 8192) -> str:
         return handle.read(limit).decode("utf-8", errors="replace")
 
 
-def classify(path: Path) -> str:
-    """The role of an input file: ``"candidate"``, ``"fit"`` or ``"bench"`` (rules in the module doc)."""
+def _read_json(path: Path):
+    """The parsed JSON document of ``path``, or None when it is not UTF-8 JSON."""
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None
+
+
+def read_input(path: Path) -> tuple[str, object]:
+    """The role of an input file and, for JSON, its parsed document (each file is parsed once).
+
+    Returns
+    -------
+    tuple
+        ``(role, document)``: role ``"candidate"``, ``"fit"`` or ``"bench"`` (rules in the module doc);
+        the document is the parsed JSON of a ``.json`` file, else None.
+    """
     suffix = path.suffix.lower()
     if suffix == ".toml":
-        return "candidate"
+        return "candidate", None
     if suffix == ".json":
-        try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError):
-            return "candidate"
-        return "fit" if isinstance(doc, dict) and doc.get("kind") == "fit" else "candidate"
+        doc = _read_json(path)
+        return ("fit" if isinstance(doc, dict) and doc.get("kind") == "fit" else "candidate"), doc
     if suffix in (".csv", ".tsv", ".txt"):
         head = _head_text(path)
         if _SCALE_COMMENT.search(head):
-            return "candidate"
+            return "candidate", None
         for line in head.splitlines():
             if not line.strip() or line.lstrip().startswith("#"):
                 continue
             cells = [c.strip().strip('"').lower().replace(" ", "") for c in re.split(r"[,;\t]", line)]
-            return "candidate" if cells and set(cells) <= SAMPLE_COLUMNS else "bench"
-    return "bench"
+            return ("candidate" if cells and set(cells) <= SAMPLE_COLUMNS else "bench"), None
+    return "bench", None
 
 
-def resolve_envelope(options: PipelineOptions) -> Envelope:
-    """The envelope named by the options (``rows`` win over ``envelope``)."""
-    from actuator_design.domain.literature import literature_with
-
-    db = literature_with(options.literature)
-    if options.rows:
-        return envelope_from_selection(db, ids=options.rows)
-    return get_envelope(options.envelope, db)
+def classify(path: Path) -> str:
+    """The role of an input file: ``"candidate"``, ``"fit"`` or ``"bench"`` (rules in the module doc)."""
+    return read_input(Path(path))[0]
 
 
 def _bench_provenance(path: Path, display: str, sha: str, size: int, meta: Mapping) -> InputFile:
@@ -184,38 +148,42 @@ def _level_rows(table, report: FitReport) -> np.ndarray:
     """Rows of the maximal activation level (all rows without an activation column)."""
     from actuator_design.work.fitting.table import group_levels
 
-    if "activation" not in table.columns or report.maximal_activation is None:
-        return np.ones(len(table), dtype=bool)
-    values = table["activation"].to_numpy(dtype=float)
+    if "activation" not in table or report.maximal_activation is None:
+        return np.ones(len(table["force"]), dtype=bool)
+    values = np.asarray(table["activation"], dtype=float)
     top = group_levels(np.unique(values))[-1]
     return (values >= top[0]) & (values <= top[-1])
 
 
-def measured_points(table, report: FitReport, samples=None) -> tuple[MeasuredPoints, ...]:
+def measured_points(table, report: FitReport, isometric_velocity: float = DEFAULT_ISOMETRIC_VELOCITY
+                    ) -> tuple[MeasuredPoints, ...]:
     """The maximal-level points behind each fit, normalized by the fit's Lo, FLo, VLo.
 
-    Force-length: isometric rows (``|velocity| <= 0.1 mm/s`` or no velocity column), ``L/Lo`` and
+    ``table`` holds the fitted rows as arrays (:attr:`~actuator_design.work.bench_fit.BenchData.table`).
+    Force-length: isometric rows (``|velocity| <= isometric_velocity`` [m/s] or no velocity column), ``L/Lo`` and
     ``F/FLo``. Force-velocity: the measured samples when given (a
     :class:`~actuator_design.domain.candidate.SampledCurve`, normalized as scored), else rows with
     a velocity, ``V/VLo`` and ``F/F0``, leaving out isometric rows farther than 2 % from Lo as the
-    fit does (:mod:`actuator_design.work.fitting.table`).
+    fit does (:mod:`actuator_design.work.fitting.table`). The measured samples are the report's own
+    (``report.force_velocity_samples``).
     """
-    from actuator_design.work.fitting.table import DEFAULT_ISOMETRIC_VELOCITY, FV_LENGTH_WINDOW
+    from actuator_design.work.fitting.table import FV_LENGTH_WINDOW
 
+    samples = report.force_velocity_samples
     rows = _level_rows(table, report)
-    has_v = "velocity" in table.columns
-    velocity = table["velocity"].to_numpy(dtype=float) if has_v else np.zeros(len(table))
-    iso = np.abs(velocity) <= DEFAULT_ISOMETRIC_VELOCITY
-    force = table["force"].to_numpy(dtype=float)
+    has_v = "velocity" in table
+    force = np.asarray(table["force"], dtype=float)
+    velocity = np.asarray(table["velocity"], dtype=float) if has_v else np.zeros(len(force))
+    iso = np.abs(velocity) <= isometric_velocity
     level = ""
     if report.maximal_activation is not None:
         value, unit = report.maximal_activation, report.activation_unit or ""
         level = f", {value / 1e3:.4g} kPa" if unit == "Pa" else f", {value:.4g} {unit}".rstrip()
     out = []
     fl = report.force_length
-    if fl is not None and "length" in table.columns:
+    if fl is not None and "length" in table:
         sel = rows & iso
-        length = table["length"].to_numpy(dtype=float)
+        length = np.asarray(table["length"], dtype=float)
         out.append(MeasuredPoints("force_length", length[sel] / fl.lo_m, force[sel] / fl.f0_n,
                                   label=f"bench points{level}"))
     fv = report.force_velocity
@@ -224,8 +192,8 @@ def measured_points(table, report: FitReport, samples=None) -> tuple[MeasuredPoi
                                   label=f"measured releases{level} (scored)"))
     elif fv is not None and has_v:
         sel = rows.copy()
-        if fl is not None and "length" in table.columns:
-            length = table["length"].to_numpy(dtype=float)
+        if fl is not None and "length" in table:
+            length = np.asarray(table["length"], dtype=float)
             far = iso & (np.abs(length / fl.lo_m - 1.0) > FV_LENGTH_WINDOW)
             sel &= ~far
         v_ref = fv.v_lo_m_s if fv.v_lo_m_s is not None else fv.refined.v0_m_s
@@ -303,12 +271,60 @@ def key_findings(score: Score, n: int = N_FINDINGS) -> tuple[Finding, ...]:
     return tuple(chosen)
 
 
-def _display(path: Path, options: PipelineOptions) -> str:
-    return options.display_names.get(str(path), path.name)
+def score(candidate: Candidate, options: PipelineOptions | None = None, envelope: Envelope | None = None) -> Score:
+    """The score stage: ``candidate`` against the envelope of ``options.envelope``, by ``options.compare``.
+
+    Parameters
+    ----------
+    candidate : Candidate
+    options : PipelineOptions, optional
+    envelope : Envelope, optional
+        An envelope already resolved from ``options.envelope`` (saves resolving it again).
+    """
+    from actuator_design.work.compare.score import score_candidate
+
+    options = options or PipelineOptions()
+    return score_candidate(candidate, envelope or options.envelope.resolve(), options.compare)
+
+
+def fit_candidate(report: FitReport, paths: Sequence, name: str | None = None) -> Candidate:
+    """The candidate a fit of ``paths`` describes (:meth:`Candidate.from_fit`), named after the files."""
+    paths = [Path(p) for p in paths]
+    if name is None:
+        name = paths[0].stem if len(paths) == 1 else f"{paths[0].stem} (+{len(paths) - 1} files)"
+    return Candidate.from_fit(report, name=name, sources=(", ".join(str(p) for p in paths),))
+
+
+def load_fit(path: Path, doc=None) -> FitReport:
+    """A fit JSON written by ``fit -o`` (``doc``: its document, when already parsed)."""
+    from actuator_design.domain.fit_result import load_fit_json
+
+    return load_fit_json(path) if doc is None else FitReport.from_dict(doc, source=path)
+
+
+def _load_other(path: Path, role: str, doc, records: dict, display: str):
+    """A fit JSON or candidate file as (candidate, fit or None), its provenance recorded."""
+    from actuator_design.work.candidate_files import candidate_from_mapping, load_candidate
+
+    sha, size = _sha256(path)
+    if role == "fit":
+        fit = load_fit(path, doc)
+        records[path] = InputFile(str(path), display, "fit", sha, size, reader="fit_json",
+                                  metadata={"fitted data": fit.source or "—"})
+        # As `check` reads it: the same candidate, whichever face asks.
+        return candidate_from_mapping(doc, source=path, name=path.stem, base=path.parent), fit
+    if doc is not None:
+        candidate = candidate_from_mapping(doc, source=path, name=path.stem, base=path.parent)
+    else:
+        candidate = load_candidate(path)
+    records[path] = InputFile(str(path), display, "candidate", sha, size,
+                              reader="candidate_" + path.suffix.lower().lstrip("."),
+                              metadata={f"scale {k}": v for k, v in candidate.scales.items()})
+    return candidate, None
 
 
 def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessment:
-    """Run the whole chain on ``inputs`` and return the assessment.
+    """Run the whole chain on ``inputs`` (load, extract, fit, score) and return the assessment.
 
     Parameters
     ----------
@@ -323,65 +339,65 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
     Raises
     ------
     UsageError
-        No inputs.
+        No inputs, several fit results, or bench data together with a fit result.
     InputFileError, ValidationError, UnitError
         An input cannot be read or holds bad data (exit code 3).
     FitError
         A fit fails (exit code 4).
     """
     from actuator_design import __version__
-    from actuator_design.domain.fit_result import load_fit_json
-    from actuator_design.work.candidate_files import candidate_from_mapping, load_candidate
-    from actuator_design.work.compare.score import score_candidate
+    from actuator_design.work.bench_fit import fit_bench
 
     options = options or PipelineOptions()
     paths = [Path(p) for p in inputs]
     if not paths:
         raise UsageError("no input files; give rig files, a tidy table, a fit JSON or candidate files")
-    envelope = resolve_envelope(options)
+    envelope = options.envelope.resolve()
     records: dict[Path, InputFile] = {}
     candidates: list[Candidate] = []
     bench: list[Path] = []
     fit: FitReport | None = None
-    notes: list[str] = []
     for path in paths:
-        sha, size = _sha256(path)
-        role = classify(path)
-        name = _display(path, options)
+        _sha256(path)  # a missing file, a directory or an unreadable one is refused before it is parsed
+        role, doc = read_input(path)
         if role == "bench":
             bench.append(path)
-            records[path] = InputFile(str(path), name, "bench", sha, size)
             continue
-        if role == "fit":
-            if fit is not None:
-                raise UsageError("more than one fit result given; pass one fit JSON per report", source=path)
-            fit = load_fit_json(path)
-            doc = json.loads(path.read_text(encoding="utf-8"))
-            candidates.append(candidate_from_mapping(doc, source=path, name=path.stem, base=path.parent))
-            records[path] = InputFile(str(path), name, "fit", sha, size, reader="fit_json",
-                                      metadata={"fitted data": doc.get("source") or "—"})
-        else:
-            candidate = load_candidate(path)
-            candidates.append(candidate)
-            records[path] = InputFile(str(path), name, "candidate", sha, size,
-                                      reader="candidate_" + path.suffix.lower().lstrip("."),
-                                      metadata={f"scale {k}": v for k, v in candidate.scales.items()})
+        if role == "fit" and fit is not None:
+            raise UsageError("more than one fit result given; pass one fit JSON per report", source=path)
+        candidate, loaded = _load_other(path, role, doc, records, options.display(path))
+        fit = loaded or fit
+        candidates.append(candidate)
     points: tuple[MeasuredPoints, ...] = ()
-    extraction: tuple = ()
-    traces: tuple = ()
+    bench_data = None
     if bench:
         if fit is not None:
             raise UsageError("give either bench data or a fit JSON, not both: the report would have two "
                              "sources for the same fits", source=str(bench[0]))
-        data = fit_bench(bench, options)
-        fit, extraction, traces = data.fit, data.points, data.traces
-        for path, meta in zip(bench, data.metadata):
-            rec = records[path]
-            records[path] = _bench_provenance(path, rec.name, rec.sha256, rec.size, meta)
-        candidates.insert(0, _candidate_from_fit(fit, bench, data.samples))
-        points = measured_points(data.table, fit, data.samples)
-        notes.extend(fit.notes)
-        notes.extend(data.notes)
+        bench_data = fit_bench(bench, options)
+        fit = bench_data.fit
+        for path, meta in zip(bench, bench_data.metadata):
+            sha, size = _sha256(path)
+            records[path] = _bench_provenance(path, options.display(path), sha, size, meta)
+        candidates.insert(0, fit_candidate(fit, bench))
+        points = measured_points(bench_data.table, fit, options.fit.isometric_velocity_m_s)
+    elif fit is not None and fit.points:
+        points = measured_points(_points_rows(fit.points), fit, options.fit.isometric_velocity_m_s)
+    return _assessment(candidates, envelope, fit, points, bench_data, records, paths, options, __version__)
+
+
+def _points_rows(points) -> dict:
+    """The active points of a fit as arrays (the rows a saved fit of recordings rests on)."""
+    active = [p for p in points if p.role == "active"]
+    rows = {"length": np.array([p.length_m for p in active]), "force": np.array([p.force_n for p in active]),
+            "velocity": np.array([p.velocity_m_s for p in active])}
+    if active and all(p.activation is not None for p in active):
+        rows["activation"] = np.array([p.activation for p in active])
+    return rows
+
+
+def _assessment(candidates, envelope, fit, points, bench_data, records, paths, options, version) -> Assessment:
+    """Join the candidates, score them and assemble the assessment."""
     candidate = candidates[0]
     for other in candidates[1:]:
         candidate = candidate.combined(other, name=candidate.name)
@@ -389,126 +405,44 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
         from dataclasses import replace
 
         candidate = replace(candidate, name=options.name)
-    score = score_candidate(candidate, envelope)
-    notes.extend(score.notes)
+    result = score(candidate, options, envelope)
+    notes = list(fit.notes) if fit is not None and bench_data is not None else []
+    notes.extend(result.notes)
     title = options.title or f"Design report: {candidate.name}"
-    return Assessment(title=title, candidate=candidate, envelope=envelope, score=score, fit=fit,
+    return Assessment(title=title, candidate=candidate, envelope=envelope, score=result, fit=fit,
                       points=points, peak_power=peak_power(candidate, fit, envelope.velocity_abs_max),
-                      findings=key_findings(score), inputs=tuple(records[p] for p in paths),
-                      extraction=extraction, traces=traces, notes=tuple(notes), tool_version=__version__)
+                      findings=key_findings(result), inputs=tuple(records[p] for p in paths),
+                      extraction=(fit.points or ()) if fit is not None else (),
+                      traces=bench_data.traces if bench_data is not None else (),
+                      notes=tuple(notes), tool_version=version)
 
 
-TRACE_SAMPLES = 200
+def check(specs: Sequence, options: PipelineOptions | None = None, scales: Mapping[str, float] | None = None
+          ) -> tuple[Envelope, tuple[Score, ...]]:
+    """Score candidate files (or ``a+b`` joined specs) against one envelope: the ``check`` stage.
 
+    Parameters
+    ----------
+    specs : sequence of str or path-like
+        Candidate files: parameters (.toml/.json), fit results (.json from ``fit -o``, scored with
+        their measured samples, as ``report`` scores them) or samples (.csv); ``fl.csv+fv.csv`` joins.
+    options : PipelineOptions, optional
+        ``options.envelope`` and ``options.compare`` apply.
+    scales : Mapping[str, float], optional
+        ``lo_mm``, ``f0_n``, ``v0_mm_s`` for dimensional samples.
 
-@dataclass(frozen=True)
-class BenchData:
-    """Bench inputs read, extracted and fitted; ``samples``: the measured force-velocity
-    :class:`~actuator_design.domain.candidate.SampledCurve` (None without usable releases)."""
-
-    table: object
-    fit: FitReport
-    points: tuple
-    traces: tuple
-    metadata: tuple
-    notes: tuple = ()
-    samples: object = None
-
-
-def _trace(table, trial, point, index: int, source: str) -> TrialTrace:
-    rows = slice(trial.start, trial.stop)
-    step = max(1, -(-(trial.stop - trial.start) // TRACE_SAMPLES))
-    pick = lambda column, scale=1.0: tuple(float(v) * scale for v in table[column].to_numpy()[rows][::step])
-    return TrialTrace(source=source, trial=point.trial, protocol=point.protocol,
-                      time_s=pick("time"), force_n=pick("force"), length_mm=pick("length", 1e3),
-                      window_s=tuple(point.window_s), point=index)
-
-
-def points_table(points):
-    """The active extracted points as a tidy table in SI for :func:`fit_table` (passive holds left out).
-
-    A ``velocity`` column is present only when some point is not isometric, so isometric-only data
-    are fitted for force-length alone.
+    Returns
+    -------
+    tuple
+        ``(envelope, scores)``, scores in the order of ``specs``.
     """
-    import pandas as pd
+    from actuator_design.work.candidate_files import load_candidate_spec
 
-    active = [p for p in points if p.role == "active"]
-    columns = {"length": [p.length_m for p in active], "force": [p.force_n for p in active]}
-    if any(p.protocol != "isometric" for p in active):
-        columns["velocity"] = [p.velocity_m_s for p in active]
-    if active and all(p.activation is not None for p in active):
-        columns["activation"] = [p.activation for p in active]
-    table = pd.DataFrame(columns)
-    table.attrs = {"actuator_design": {"activation_unit": active[0].activation_unit if active else None}}
-    return table
+    options = options or PipelineOptions()
+    envelope = options.envelope.resolve()
+    loaded = [load_candidate_spec(str(spec), scales) for spec in specs]
+    return envelope, tuple(score(c, options, envelope) for c in loaded)
 
 
-def fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
-    """Read each bench file; extract points from raw time series; fit all points together.
-
-    A file whose table has a ``time`` column is a raw recording: its trials are found and their
-    steady-state points extracted (:func:`actuator_design.work.extract.points_from_table`). A file
-    without one is already a table of points and is fitted as it is.
-    """
-    import pandas as pd
-
-    from actuator_design.work.extract import points_from_table
-    from actuator_design.work.extract.force_velocity_samples import force_velocity_samples
-    from actuator_design.work.extract.trials import find_trials
-    from actuator_design.work.fitting.table import fit_table
-    from actuator_design.work.rigs import ATTRS_KEY, read_bench
-
-    points, traces, frames, metadata = [], [], [], []
-    for path in paths:
-        table = read_bench(path, format=options.rig_format, mapping=options.rig_mapping,
-                           profile=options.rig_profile)
-        meta = table.attrs.get(ATTRS_KEY, {})
-        metadata.append(meta)
-        if "time" not in table.columns:
-            frames.append(table[[c for c in ("length", "force", "velocity", "activation") if c in table.columns]])
-            continue
-        found = points_from_table(table, source=str(path))
-        trials = {t.trial: t for t in find_trials(table, source=str(path))}
-        traces.extend(_trace(table, trials[p.trial], p, len(points) + i, _display(path, options))
-                      for i, p in enumerate(found) if p.trial in trials)
-        points.extend(found)
-    if points:
-        frames.append(points_table(points))
-    combined = frames[0] if len(frames) == 1 else pd.concat(frames, ignore_index=True)
-    unit = next((m.get("activation_unit") for m in metadata if m.get("activation_unit")), None)
-    combined.attrs = {ATTRS_KEY: {"activation_unit": unit}}
-    source = ", ".join(options.display_names.get(str(p), str(p)) for p in paths)
-    fit_notes: list[str] = []
-    try:
-        report = fit_table(combined, law=options.law, lo=options.lo_m, f0=options.f0_n,
-                           v_lo=options.v_lo_m_s, bounds=options.bounds, source=source)
-    except FitError as exc:
-        if "velocity" not in combined.columns or options.law != "both":
-            raise
-        # Hill's law may not describe an actuator at all (a damper's v|v| force is concave where
-        # Hill's hyperbola is convex). Report the force-length part and say why force-velocity is
-        # not assessed, rather than failing the whole report or inventing a curve.
-        report = fit_table(combined, law="force-length", lo=options.lo_m, f0=options.f0_n,
-                           v_lo=options.v_lo_m_s, bounds=options.bounds, source=source)
-        fit_notes.append("force-velocity parameters not assessed: Hill's law (eq 2) could not be fitted to "
-                         f"the extracted force-velocity points ({exc.message})")
-    built = force_velocity_samples(points, v_lo=options.v_lo_m_s, source=source)
-    if built is not None:
-        fit_notes.extend(built.notes)
-    samples = built.curve if built is not None else None
-    return BenchData(combined, report, tuple(points), tuple(traces), tuple(metadata), tuple(fit_notes), samples)
-
-
-def _candidate_from_fit(report: FitReport, paths: list[Path], samples=None) -> Candidate:
-    """The fitted candidate, with the measured force-velocity samples when there are any."""
-    from dataclasses import replace
-
-    from actuator_design.work.candidate_files import candidate_from_mapping
-
-    name = paths[0].stem if len(paths) == 1 else f"{paths[0].stem} (+{len(paths) - 1} files)"
-    candidate = candidate_from_mapping(report.to_dict(), source=", ".join(str(p) for p in paths), name=name)
-    return replace(candidate, force_velocity_samples=samples) if samples is not None else candidate
-
-
-__all__ = ["BenchData", "PipelineOptions", "assess", "classify", "fit_bench", "key_findings",
-           "measured_points", "peak_power", "resolve_envelope", "N_FINDINGS"]
+__all__ = ["PipelineOptions", "assess", "check", "classify", "fit_candidate", "key_findings", "load_fit",
+           "measured_points", "peak_power", "read_input", "score", "N_FINDINGS"]

@@ -16,7 +16,9 @@ Rules
   level counts as maximal: its fits are the report's ``force_length``/``force_velocity`` (the ones
   ``check`` scores). ``lo`` applies to every level (it is geometry); ``f0``, ``v_lo`` and the bounds
   apply to the maximal level only (the envelope describes maximal activation), lower levels fit F0
-  and take VLo = V0. A failed fit at a lower level becomes a note; at the maximal level it raises.
+  and take VLo = V0. Each part of each level is fitted on its own: a failed part at a lower level
+  becomes a note and never discards the other part; at the maximal level it raises (a failed Hill
+  fit may instead become a note, ``force_velocity_failure="note"``).
 * The ``trial`` and ``time`` columns are not used by the fits. Duplicated rows count as separate
   samples.
 
@@ -147,7 +149,8 @@ def _fv_samples(acc, members):
 
 
 def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=None,
-              isometric_velocity: float = DEFAULT_ISOMETRIC_VELOCITY, source=None) -> FitReport:
+              isometric_velocity: float = DEFAULT_ISOMETRIC_VELOCITY, source=None,
+              force_velocity_failure: str = "raise") -> FitReport:
     """Fit eq (1) and/or eq (2) to a tidy bench table, per activation level (rules in the module doc).
 
     Parameters
@@ -168,6 +171,10 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
         Rows with ``|velocity|`` up to this [m/s] are isometric.
     source : str, optional
         The data file, named in messages and stored in the report.
+    force_velocity_failure : {"raise", "note"}
+        What a failed Hill fit at the maximal level does: raise, or (with ``law="both"``) become a
+        note, the force-length part kept. At lower levels a failed part is always a note, and never
+        discards the other part of its level.
 
     Returns
     -------
@@ -211,19 +218,12 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
         maximal = index == len(groups) - 1
         activation = float(np.median(members)) if has_activation else None
         label = f"activation {activation_text(activation, acc.activation_unit)}" if has_activation else ""
-        try:
-            fl, fv = _fit_level(acc, members.tolist() if has_activation else [math.nan], want_fl, want_fv,
-                                lo=lo, f0=f0 if maximal else None, v_lo=v_lo if maximal else None,
-                                bounds=bounds if maximal else None, activation=activation, source=source,
-                                notes=notes, label=label)
-        except ActuatorDesignError as exc:
-            if maximal:
-                if label:
-                    raise type(exc)(f"{label} (maximal): {exc.message}", source=exc.source,
-                                    where=exc.where) from exc
-                raise
-            notes.append(f"{label}: not fitted: {exc.message}")
-            fl = fv = None
+        strict = {"force_length": maximal,
+                  "force_velocity": maximal and (force_velocity_failure == "raise" or law != "both")}
+        fl, fv = _fit_level(acc, members.tolist() if has_activation else [math.nan], want_fl, want_fv,
+                            lo=lo, f0=f0 if maximal else None, v_lo=v_lo if maximal else None,
+                            bounds=bounds if maximal else None, activation=activation, source=source,
+                            notes=notes, label=label, strict=strict, maximal=maximal)
         levels.append(LevelFit(activation if activation is not None else math.nan, fl, fv))
     top = levels[-1]
     if has_activation:
@@ -233,31 +233,61 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
                      None if source is None else str(source), tuple(notes))
 
 
-def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activation, source, notes, label):
+def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activation, source, notes, label,
+               strict, maximal):
+    """Fit the laws at one level, each part on its own: a part that fails raises when ``strict[part]``,
+    else becomes a note, and never discards the other part."""
     prefix = f"{label}: " if label else ""
-    fl = fv = None
     key_members = [float(m) for m in members]
+    fl = fv = None
     if want_fl:
         stats = _merged_stats(acc, key_members)
         if stats is None:
             notes.append(f"{prefix}force-length not fitted: no isometric rows")
         else:
-            fl = solve_force_length(stats, lo=lo, f_lo=f0, bounds=bounds, activation=activation, source=source)
+            fl = _attempt("force_length", lambda: solve_force_length(
+                stats, lo=lo, f_lo=f0, bounds=bounds, activation=activation, source=source),
+                strict, notes, label, maximal)
     if want_fv:
         samples = _fv_samples(acc, key_members)
         if samples is None:
             notes.append(f"{prefix}force-velocity not fitted: no velocity rows")
         else:
-            V, F, L = samples
-            lo_known = lo if lo is not None else (fl.lo_m if fl is not None else None)
-            if lo_known is not None and np.isfinite(L).all():
-                far_isometric = (np.abs(V) <= acc.isometric_velocity) & (np.abs(L / lo_known - 1) > FV_LENGTH_WINDOW)
-                if far_isometric.any():
-                    notes.append(f"{prefix}{int(far_isometric.sum())} isometric rows farther than 2% from Lo "
-                                 "were left out of the force-velocity fit")
-                    V, F = V[~far_isometric], F[~far_isometric]
-            fv = fit_force_velocity(V, F, f0=f0, v_lo=v_lo, bounds=bounds, activation=activation, source=source)
+            V, F = _fv_rows(acc, samples, lo if lo is not None else (fl.lo_m if fl is not None else None),
+                            notes, prefix)
+            fv = _attempt("force_velocity", lambda: fit_force_velocity(
+                V, F, f0=f0, v_lo=v_lo, bounds=bounds, activation=activation, source=source),
+                strict, notes, label, maximal)
     return fl, fv
+
+
+def _fv_rows(acc, samples, lo_known, notes, prefix):
+    """Velocity and force rows for Hill's law: isometric rows farther than 2 % from Lo left out."""
+    V, F, L = samples
+    if lo_known is not None and np.isfinite(L).all():
+        far_isometric = (np.abs(V) <= acc.isometric_velocity) & (np.abs(L / lo_known - 1) > FV_LENGTH_WINDOW)
+        if far_isometric.any():
+            notes.append(f"{prefix}{int(far_isometric.sum())} isometric rows farther than 2% from Lo "
+                         "were left out of the force-velocity fit")
+            V, F = V[~far_isometric], F[~far_isometric]
+    return V, F
+
+
+def _attempt(part, solve, strict, notes, label, maximal):
+    """``solve()``; on failure raise (naming the level) when ``strict[part]``, else note it and give None."""
+    try:
+        return solve()
+    except ActuatorDesignError as exc:
+        if strict[part]:
+            if label:
+                raise type(exc)(f"{label} (maximal): {exc.message}", source=exc.source, where=exc.where) from exc
+            raise
+        if maximal and part == "force_velocity":
+            notes.append("force-velocity parameters not assessed: Hill's law (eq 2) could not be fitted to "
+                         f"the force-velocity points{f' at {label}' if label else ''} ({exc.message})")
+        else:
+            notes.append(f"{label + ': ' if label else ''}not fitted: {exc.message}")
+        return None
 
 
 def _note_maximal(levels, notes, unit):

@@ -1,0 +1,281 @@
+"""The load, extract and fit stages for bench data: rig files in, one :class:`FitReport` out.
+
+Every face that fits bench data (``fit``, ``report``, ``demo``, the Python API) calls
+:func:`fit_bench`, so they fit the same rows with the same options:
+
+1. **load** — each file is opened once (:func:`actuator_design.work.rigs.open_bench`);
+2. **extract** — a recording (a table with a ``time`` column) is read whole and its trials'
+   steady-state points are extracted (:mod:`actuator_design.work.extract`); a table of points is
+   streamed chunk by chunk, never held in memory;
+3. **fit** — all rows (the tables' chunks and the extracted points) feed one
+   :func:`~actuator_design.work.fitting.table.fit_table`, per activation level; a table without a
+   ``velocity`` column counts as isometric throughout.
+
+The report owns what it was fitted to: the extracted points and the measured force-velocity samples
+(:func:`~actuator_design.work.extract.force_velocity_samples.force_velocity_samples`), so ``check`` on
+a saved fit scores exactly what ``report`` scores. A bounded, evenly thinned copy of the rows
+(:data:`DISPLAY_ROWS`) is kept for figures.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from actuator_design.domain.assessment import TrialTrace
+from actuator_design.domain.fit_result import FitReport
+from actuator_design.errors import InputFileError
+from actuator_design.work.options import PipelineOptions
+
+#: Samples per trial kept for the report's trace figures.
+TRACE_SAMPLES = 200
+#: At most this many rows of the fitted tables are kept for figures (evenly thinned).
+DISPLAY_ROWS = 100_000
+_DISPLAY_COLUMNS = ("length", "force", "velocity", "activation")
+
+
+@dataclass(frozen=True)
+class BenchData:
+    """Bench inputs read, extracted and fitted.
+
+    Attributes
+    ----------
+    fit : FitReport
+        The fit, owning its extracted points and measured force-velocity samples.
+    table : dict of str to numpy.ndarray
+        The fitted rows, thinned to at most :data:`DISPLAY_ROWS` (for figures); a table without a
+        ``velocity`` column has velocity 0 (isometric), as the fit reads it.
+    traces : tuple of TrialTrace
+        A thinned trace of every trial a point was extracted from.
+    metadata : tuple of dict
+        The importer's metadata of each file.
+    """
+
+    fit: FitReport
+    table: dict
+    traces: tuple
+    metadata: tuple
+
+    @property
+    def points(self) -> tuple:
+        """The extracted points (empty for tables of points)."""
+        return self.fit.points or ()
+
+    @property
+    def samples(self):
+        """The measured force-velocity :class:`~actuator_design.domain.candidate.SampledCurve`, or None."""
+        return self.fit.force_velocity_samples
+
+
+class _DisplaySample:
+    """Every ``stride``-th row of a stream, the stride doubling whenever more than ``cap`` rows are kept."""
+
+    def __init__(self, cap: int = DISPLAY_ROWS):
+        self.cap, self.stride, self.seen = cap, 1, 0
+        self.kept: dict[str, list] = {c: [] for c in _DISPLAY_COLUMNS}
+        self.index: list[np.ndarray] = []
+
+    def add(self, chunk) -> None:
+        n = len(chunk)
+        rows = np.arange(self.seen, self.seen + n)
+        pick = rows % self.stride == 0
+        self.index.append(rows[pick])
+        for column in _DISPLAY_COLUMNS:
+            if column in chunk.columns:
+                values = np.asarray(chunk[column], dtype=float)[pick]
+            else:
+                values = np.full(int(pick.sum()), 0.0 if column == "velocity" else np.nan)
+            self.kept[column].append(values)
+        self.seen += n
+        if sum(len(i) for i in self.index) > self.cap:
+            self._thin()
+
+    def _thin(self) -> None:
+        self.stride *= 2
+        index = np.concatenate(self.index)
+        keep = index % self.stride == 0
+        self.index = [index[keep]]
+        for column in _DISPLAY_COLUMNS:
+            self.kept[column] = [np.concatenate(self.kept[column])[keep]]
+
+    def tap(self, chunks):
+        """Yield ``chunks`` unchanged, keeping the sample as they pass."""
+        for chunk in chunks:
+            self.add(chunk)
+            yield chunk
+
+    def table(self, columns: set) -> dict:
+        """The kept rows of the columns the stream had, as arrays."""
+        return {c: np.concatenate(self.kept[c]) if self.kept[c] else np.empty(0)
+                for c in _DISPLAY_COLUMNS if c in columns}
+
+
+def points_table(points):
+    """The active extracted points as a tidy table in SI for the fits (passive holds left out).
+
+    A ``velocity`` column is present only when some point is not isometric, so isometric-only data
+    are fitted for force-length alone.
+    """
+    import pandas as pd
+
+    active = [p for p in points if p.role == "active"]
+    columns = {"length": [p.length_m for p in active], "force": [p.force_n for p in active]}
+    if any(p.protocol != "isometric" for p in active):
+        columns["velocity"] = [p.velocity_m_s for p in active]
+    if active and all(p.activation is not None for p in active):
+        columns["activation"] = [p.activation for p in active]
+    table = pd.DataFrame(columns)
+    table.attrs = {"actuator_design": {"activation_unit": active[0].activation_unit if active else None}}
+    return table
+
+
+def _trace(table, trial, point, index: int, source: str) -> TrialTrace:
+    rows = slice(trial.start, trial.stop)
+    step = max(1, -(-(trial.stop - trial.start) // TRACE_SAMPLES))
+
+    def pick(column, scale=1.0):
+        return tuple(float(v) * scale for v in table[column].to_numpy()[rows][::step])
+
+    return TrialTrace(source=source, trial=point.trial, protocol=point.protocol,
+                      time_s=pick("time"), force_n=pick("force"), length_mm=pick("length", 1e3),
+                      window_s=tuple(point.window_s), point=index)
+
+
+def extract_recording(table, path: Path, options: PipelineOptions, first_index: int = 0):
+    """The extract stage for one recording: its points and the traces of their trials.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A tidy recording (with a ``time`` column) as :func:`~actuator_design.work.rigs.read_bench` gives.
+    path : Path
+        The file, named in points and messages.
+    options : PipelineOptions
+        ``options.extract`` chooses the protocol and windows.
+    first_index : int
+        Index of the first point among all points of the run (traces refer to points by index).
+
+    Returns
+    -------
+    tuple
+        ``(points, traces)``.
+    """
+    from actuator_design.work.extract import points_from_table
+    from actuator_design.work.extract.trials import find_trials
+
+    extract = options.extract
+    found = points_from_table(table, protocol=extract.protocol, window=list(extract.window or ()) or None,
+                              settings=extract.settings(), source=str(path))
+    trials = {t.trial: t for t in find_trials(table, windows=list(extract.window or ()) or None,
+                                               source=str(path))}
+    traces = [_trace(table, trials[p.trial], p, first_index + i, options.display(path))
+              for i, p in enumerate(found) if p.trial in trials]
+    return list(found), traces
+
+
+def _open(path: Path, options: PipelineOptions):
+    from actuator_design.work.rigs import open_bench
+
+    rig = options.rig
+    return open_bench(path, format=rig.reader, mapping=list(rig.mapping) if rig.mapping else None,
+                      profile=rig.profile)
+
+
+def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
+    """The load and extract stages alone: every file's steady-state points, in file then trial order.
+
+    Parameters
+    ----------
+    paths : sequence of path-like
+        Rig recordings (tables with a ``time`` column).
+    options : PipelineOptions, optional
+        ``options.rig`` and ``options.extract`` apply.
+
+    Returns
+    -------
+    tuple of BenchPoint
+    """
+    options = options or PipelineOptions()
+    points: list = []
+    for path in (Path(p) for p in paths):
+        found, _ = extract_recording(_open(path, options).table(), path, options, len(points))
+        points.extend(found)
+    return tuple(points)
+
+
+def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
+    """Load, extract and fit bench files (the stages in the module docstring).
+
+    Parameters
+    ----------
+    paths : sequence of path-like
+        Rig recordings and tidy tables of points, in any format the importer reads.
+    options : PipelineOptions, optional
+
+    Returns
+    -------
+    BenchData
+
+    Raises
+    ------
+    InputFileError, ValidationError, UnitError
+        A file cannot be read or holds bad data.
+    FitError
+        The maximal-level fit fails.
+    """
+    options = options or PipelineOptions()
+    paths = [Path(p) for p in paths]
+    points, traces, streams, metadata = [], [], [], []
+    columns: set = set()
+    for path in paths:
+        stream = _open(path, options)
+        metadata.append(stream.metadata)
+        columns.update(stream.columns)
+        if "time" in stream.columns:
+            found, found_traces = extract_recording(stream.table(), path, options, len(points))
+            points.extend(found)
+            traces.extend(found_traces)
+        else:
+            streams.append(stream.chunks)
+    sources = list(streams)
+    if points:
+        sources.append([points_table(points)])
+        columns.update(sources[-1][0].columns)
+    if not sources:
+        raise InputFileError("no steady-state points were extracted; check the recording's trials with "
+                             "`actuator-design extract`", source=", ".join(str(p) for p in paths))
+    display = _DisplaySample()
+    source = ", ".join(options.display_names.get(str(p), str(p)) for p in paths)
+    report = _fit(display.tap(itertools.chain.from_iterable(sources)), options, source)
+    report = _with_samples(report, points, options, source)
+    return BenchData(report, display.table(columns), tuple(traces), tuple(metadata))
+
+
+def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
+    """Fit the chunks with ``options.fit``. Hill's law may not describe an actuator at all (a damper's
+    ``v|v|`` force is concave where Hill's hyperbola is convex): with ``law="both"`` a failed Hill fit
+    becomes a note and the force-length part is kept, rather than failing the run or inventing a curve."""
+    from actuator_design.work.fitting.table import fit_table
+
+    fit = options.fit
+    return fit_table(chunks, law=fit.law, lo=fit.lo_m, f0=fit.f0_n, v_lo=fit.v_lo_m_s, bounds=fit.bounds,
+                     isometric_velocity=fit.isometric_velocity_m_s, source=source,
+                     force_velocity_failure="note" if fit.law == "both" else "raise")
+
+
+def _with_samples(report: FitReport, points, options: PipelineOptions, source: str) -> FitReport:
+    """The report owning its points and the measured force-velocity samples built from them."""
+    from actuator_design.work.extract.force_velocity_samples import force_velocity_samples
+
+    if not points:
+        return report
+    built = force_velocity_samples(points, v_lo=options.fit.v_lo_m_s, source=source)
+    notes = tuple(report.notes) + (tuple(built.notes) if built is not None else ())
+    return replace(report, points=tuple(points), notes=notes,
+                   force_velocity_samples=built.curve if built is not None else None)
+
+
+__all__ = ["BenchData", "DISPLAY_ROWS", "extract_points", "extract_recording", "fit_bench", "points_table"]
