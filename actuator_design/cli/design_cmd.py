@@ -5,20 +5,17 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 import typer
 
-from actuator_design.cli.common import JsonOption, LiteratureOption, command_group, console, database, emit_json
+from actuator_design.cli import options as o
+from actuator_design.cli.common import JsonOption, command_group, console, emit_json
 from actuator_design.cli.score_table import STATUS_STYLE, criteria_table
 from actuator_design.formatting import fmt
 
 app = command_group("Design mode: predict an artificial muscle's curves from its construction "
                     "(DESIGN.toml) and search designs that meet the envelope (SPACE.toml).")
-
-EnvelopeOption = typer.Option("klute2002", "--envelope", metavar="NAME",
-                              help="klute2002 (published eq 3, default) or all-rows.")
-
 
 def _print_prediction(out, p) -> None:
     from rich.markup import escape
@@ -67,17 +64,23 @@ def _print_prediction(out, p) -> None:
         out.print(f"  note: {note}")
 
 
-def _envelope(name: str, literature):
-    from actuator_design.domain.envelope import get_envelope
-
-    return get_envelope(name, database(literature))
+def _scoring(envelope, rows, literature, precision, tolerance, min_coverage, peak_margin, eccentric_range):
+    """The envelope and comparator settings from the shared scoring flags (as `check` and `report`)."""
+    settings = o.compare_settings(precision, tolerance, min_coverage, peak_margin, eccentric_range)
+    return o.envelope_options(envelope, rows, literature).resolve(), settings
 
 
 @app.command("predict")
 def predict(
     design: Path = typer.Argument(..., metavar="DESIGN.toml", help="Design file (see data/README.md)."),
-    envelope: str = EnvelopeOption,
-    literature: Optional[List[Path]] = LiteratureOption,
+    envelope: Optional[str] = o.EnvelopeOption,
+    rows: Optional[List[str]] = o.RowsOption,
+    literature: Optional[List[Path]] = o.LiteratureFilesOption,
+    precision: str = o.PrecisionOption,
+    tolerance: float = o.ToleranceOption,
+    min_coverage: float = o.MinCoverageOption,
+    peak_margin: float = o.PeakMarginOption,
+    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
     as_json: bool = JsonOption,
 ) -> None:
     """Predict a design's force-length and force-velocity curves at maximal activation, fit eq (1)/(2)
@@ -85,7 +88,9 @@ def predict(
     design file."""
     from actuator_design.work.design.predict import predict_design_file
 
-    p = predict_design_file(design, _envelope(envelope, literature))
+    env, settings = _scoring(envelope, rows, literature, precision, tolerance, min_coverage, peak_margin,
+                             eccentric_range)
+    p = predict_design_file(design, env, settings)
     if as_json:
         emit_json({"prediction": p.to_dict()})
         return
@@ -174,8 +179,14 @@ def search(
     output: Optional[Path] = typer.Option(None, "-o", "--output", metavar="BEST.toml",
                                           help="Write the best design as a design file."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
-    envelope: str = EnvelopeOption,
-    literature: Optional[List[Path]] = LiteratureOption,
+    envelope: Optional[str] = o.EnvelopeOption,
+    rows: Optional[List[str]] = o.RowsOption,
+    literature: Optional[List[Path]] = o.LiteratureFilesOption,
+    precision: str = o.PrecisionOption,
+    tolerance: float = o.ToleranceOption,
+    min_coverage: float = o.MinCoverageOption,
+    peak_margin: float = o.PeakMarginOption,
+    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
     as_json: bool = JsonOption,
 ) -> None:
     """Sample a design space, score every design with the vectorized comparator, refine the best
@@ -192,13 +203,14 @@ def search(
         raise UsageError(f"--budget {budget} is too small; sample at least 16 designs")
     if seed is not None and seed < 0:
         raise UsageError(f"--seed {seed} must be >= 0")
-    env = _envelope(envelope, literature)
+    env, settings = _scoring(envelope, rows, literature, precision, tolerance, min_coverage, peak_margin,
+                             eccentric_range)
     spec = load_space(space)
     inputs = [space] + ([Path(spec.base_source)] if spec.base_source else [])
     if output is not None:
         check_output_path(output, inputs=inputs, force=force)
     with _Progress() as progress:
-        result = search_designs(spec, env, budget=budget, seed=seed, progress=progress)
+        result = search_designs(spec, env, settings, budget=budget, seed=seed, progress=progress)
     if output is not None:
         header = (f"Best design of search space '{spec.name}' ({space}), actuator-design design search\n"
                   f"score {result.best_score:.4f} against envelope {result.envelope}; "
