@@ -9,7 +9,7 @@ import typer
 
 from actuator_design.cli import options as o
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.score_table import criteria_table
+from actuator_design.cli.present import present
 
 _VERDICT_ORDER = {"pass": 0, "incomplete": 1, "fail": 2}
 _HELP = """Score candidate actuators against a muscle envelope (parameter bounds, curve bands,
@@ -23,31 +23,6 @@ columns l,f or v,f; dimensional L [mm], V [mm/s], F [N] with --lo/--f0/--v-lo or
 Verdict: pass only when every criterion that applies passed; incomplete when nothing failed but
 something could not be assessed (a missing part counts as not assessed, never as a pass).
 Exit code 0 when every candidate passes, 1 otherwise, 3 for bad input."""
-
-
-def _print_score(out, score, rank: int | None) -> None:
-    title = f"{score.candidate}" + (f"  (rank {rank})" if rank else "")
-    grid = criteria_table(score, title, ", ".join(score.sources) or None)
-    out.print(grid)
-    for c in score.failures:
-        out.print(f"  [red]✗[/red] {c.name}: {c.message}")
-    missing_parts = [p for p in ("force_length", "force_velocity")
-                     if score.group(p) and all(c.passed is None for c in score.group(p))]
-    for part in missing_parts:
-        out.print(f"  [yellow]?[/yellow] {part}: not assessed (the candidate has no "
-                  f"{part.replace('_', '-')} part)")
-    for c in score.not_assessed:
-        if c.part not in missing_parts:
-            out.print(f"  [yellow]?[/yellow] {c.name}: {c.message}")
-    for note in score.notes:
-        out.print(f"  note: {note}")
-    groups = "; ".join(f"{g} {s}" for g, s in score.parts.items())
-    out.print(f"  {groups}")
-    failed_groups = [g for g, s in score.parts.items() if s == "fail"]
-    style = {"pass": "bold green", "fail": "bold red", "incomplete": "bold yellow"}[score.verdict]
-    why = f" — failed: {', '.join(failed_groups)}" if failed_groups else ""
-    out.print(f"[{style}]verdict: {score.verdict.upper()}[/{style}]  score {score.score:.1f}/100{why}")
-    out.print()
 
 
 def _ranked(scores):
@@ -117,7 +92,8 @@ def _print_all(env, ranked, all_pass: bool) -> None:
     if env.erratum:
         out.print(f"Erratum: {env.erratum}")
     for i, s in enumerate(ranked):
-        _print_score(out, s, i + 1 if len(ranked) > 1 else None)
+        present(out, s.presentation(i + 1 if len(ranked) > 1 else None))
+        out.print()
     if len(ranked) > 1:
         from rich.markup import escape
         from rich.table import Table

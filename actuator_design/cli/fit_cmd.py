@@ -9,7 +9,7 @@ import typer
 
 from actuator_design.cli import options as o
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.formatting import activation_text, fmt
+from actuator_design.cli.present import present
 
 
 def command(
@@ -72,71 +72,14 @@ def command(
 
     from actuator_design.work.bench_fit import fit_bench
 
-    doc = fit_bench(paths, options).fit.to_dict()
+    report = fit_bench(paths, options).fit
+    doc = report.to_dict()
     if output is not None:
         write_text_atomic(output, json.dumps(doc, indent=2, ensure_ascii=False, allow_nan=False) + "\n")
     if as_json:
         emit_json(doc)
         return
-    _print_human(doc, output)
-
-
-def _print_human(doc: dict, output: Optional[Path]) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-
     out = console()
-    fl, fv = doc["force_length"], doc["force_velocity"]
-    unit = None if doc["activation"] is None else doc["activation"]["unit"]
-    if fl is not None:
-        table = Table(title="Force-length, eq (1)" + _level(fl, unit))
-        for column in ("k1", "k2", "k3", "Lo [mm]", "FLo [N]", "RMS [N]", "R²", "n", "status"):
-            table.add_column(escape(column))
-        table.add_row(fmt(fl["k1"]), fmt(fl["k2"]), fmt(fl["k3"]), f"{fmt(fl['lo_mm'])} ({fl['lo_source']})",
-                      f"{fmt(fl['f0_n'])} ({fl['f0_source']})", fmt(fl["rms_n"]), fmt(fl["r2"], 6),
-                      str(fl["n"]), fl["status"])
-        out.print(table)
-        _print_extras(out, fl)
-    if fv is not None:
-        table = Table(title="Force-velocity, Hill eq (2)" + _level(fv, unit))
-        for column in ("solution", "a_rel", "b_rel", "F0 [N]", "V0 [mm/s]", "b [mm/s]", "RMS [N]"):
-            table.add_column(escape(column))
-        for name in ("algebraic", "refined"):
-            s = fv[name]
-            table.add_row(name, fmt(s["a_rel"]), fmt(s["b_rel"]), fmt(s["f0_n"]), fmt(s["v0_mm_s"]),
-                          fmt(s["b_mm_s"]), fmt(s["rms_n"]))
-        out.print(table)
-        out.print(f"R² {fmt(fv['r2'], 6)}, n {fv['n']}, b_rel against "
-                  f"{'the given VLo' if fv['b_rel_reference'] == 'v_lo' else 'V0 (equals a_rel by construction)'}")
-        if fv["eccentric"] is not None:
-            e = fv["eccentric"]
-            out.print(f"Eccentric asymptote {fmt(e['asymptote'])} F0 (95% {fmt(e['ci95'][0])}–{fmt(e['ci95'][1])}, "
-                      f"n {e['n']}, slope ratio {fmt(e['slope_ratio'])} held fixed)")
-        _print_extras(out, fv)
-    if doc["activation"] is not None:
-        levels = ", ".join(activation_text(level["activation"], unit) for level in doc["activation"]["levels"])
-        out.print(f"Activation levels fitted: {levels}")
-    for note in doc["notes"]:
-        out.print(f"note: {escape(note)}")
-    if doc.get("points") is not None:
-        out.print(f"{len(doc['points'])} extracted points fitted (listed with --json or in -o FIT.json)")
+    present(out, report.presentation())
     if output is not None:
-        out.print(f"wrote {output}")
-
-
-def _level(fit: dict, unit: str | None) -> str:
-    return "" if fit.get("activation") is None else f" at activation {activation_text(fit['activation'], unit)}"
-
-
-def _print_extras(out, fit: dict) -> None:
-    from rich.markup import escape
-
-    if fit["active_bounds"]:
-        active = ", ".join(f"{b['param']} {b['side']} {fmt(b['bound'])}" for b in fit["active_bounds"])
-        out.print(f"active bounds: {active}")
-    if fit["ci95"]:
-        out.print("95% intervals: " + ", ".join(f"{p} \\[{fmt(lo)}, {fmt(hi)}]" for p, (lo, hi) in fit["ci95"].items()))
-    for warning in fit["warnings"]:
-        out.print(f"[bold yellow]warning:[/] {escape(warning)}")
-    for note in fit["notes"]:
-        out.print(f"note: {escape(note)}")
+        out.print(f"wrote {output}", markup=False)

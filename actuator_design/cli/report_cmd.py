@@ -39,9 +39,13 @@ def _run(inputs: list[Path], out_base: Path, options, *, formats: str, force: bo
     assessment = assess(inputs, options)
     documents = render_report(assessment, meta, wanted)
     written = write_report(documents, paths)
+    from actuator_design.domain.assessment_presentation import summary_items
+    from actuator_design.domain.presentation import render_text
+
     return {"name": label, "files": [str(p) for p in written], "verdict": assessment.verdict,
             "score": assessment.score.score, "candidate": assessment.candidate.name,
-            "findings": [f.to_dict() for f in assessment.findings], "assessment": assessment.to_dict()}
+            "findings": [f.to_dict() for f in assessment.findings], "assessment": assessment.to_dict(),
+            "summary": render_text(summary_items(assessment))}
 
 
 def _call(job):
@@ -51,12 +55,10 @@ def _call(job):
 
 def _print(results: list[dict], as_json: bool) -> None:
     if as_json:
-        emit_json({"reports": results})
+        emit_json({"reports": [{k: v for k, v in r.items() if k != "summary"} for r in results]})
         return
     for r in results:
-        typer.echo(f"{r['candidate']}: {r['verdict'].upper()} (score {r['score']:g} / 100)")
-        for f in r["findings"]:
-            typer.echo(f"  - {f['status']}: {f['text']}")
+        typer.echo(r["summary"], nl=False)
         for path in r["files"]:
             typer.echo(f"  wrote {path}")
 

@@ -16,6 +16,7 @@ from typing import Any, Mapping
 
 from actuator_design.domain.candidate import Candidate
 from actuator_design.domain.envelope import Envelope
+from actuator_design.domain.presentation import Reporting
 from actuator_design.domain.fit_result import FitReport
 from actuator_design.domain.score import Score
 
@@ -199,8 +200,8 @@ class Finding:
         return {"status": self.status, "criterion": self.criterion, "text": self.text}
 
 
-@dataclass(frozen=True)
-class Assessment:
+@dataclass(frozen=True, repr=False)
+class Assessment(Reporting):
     """A candidate assessed against an envelope, with everything needed to report it.
 
     Attributes
@@ -260,6 +261,33 @@ class Assessment:
         if self.candidate.force_velocity is not None and "hill1938" not in keys:
             keys.append("hill1938")
         return tuple(keys)
+
+    def __repr__(self) -> str:
+        return (f"<Assessment {self.candidate.name!r} against {self.envelope.name}: {self.verdict.upper()} "
+                f"{self.score.score:.1f}/100, {len(self.inputs)} inputs>")
+
+    def presentation(self) -> tuple:
+        """Summary (what ``report`` prints), then the fit and the criteria (:mod:`.assessment_presentation`)."""
+        from actuator_design.domain.assessment_presentation import assessment_items
+
+        return assessment_items(self)
+
+    def to_frame(self):
+        """One row per criterion (as :meth:`Score.to_frame`), with the candidate's name."""
+        frame = self.score.to_frame()
+        frame.insert(0, "candidate", self.candidate.name)
+        return frame
+
+    def plot(self, ax=None, *, part: str = "force_length"):
+        """The candidate's ``part`` curve, its measured points and the envelope's band.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        from actuator_design.domain.assessment_presentation import plot_assessment
+
+        return plot_assessment(self, ax, part)
 
     def to_dict(self) -> dict:
         """JSON-ready dict of the whole assessment."""

@@ -13,6 +13,7 @@ from functools import cached_property, lru_cache
 from types import MappingProxyType
 from typing import Iterable, Mapping, Sequence
 
+from actuator_design.domain.presentation import Reporting
 from actuator_design.domain.band import CurveBand, force_length_band, force_velocity_band
 from actuator_design.domain.literature import (
     FORCE_LENGTH_PARAMETERS,
@@ -34,8 +35,8 @@ def printed_decimals(text: str) -> int:
     return len(text.split(".", 1)[1]) if "." in text else 0
 
 
-@dataclass(frozen=True)
-class Envelope:
+@dataclass(frozen=True, repr=False)
+class Envelope(Reporting):
     """An admissible envelope for artificial-muscle behaviour.
 
     Attributes
@@ -119,6 +120,35 @@ class Envelope:
             if row.citation_key not in keys:
                 keys.append(row.citation_key)
         return tuple(keys)
+
+    def __repr__(self) -> str:
+        bounds = ", ".join(f"{p} [{lo:g}, {hi:g}]" for p, (lo, hi) in self.bounds.items())
+        return f"<Envelope {self.name}: {bounds or 'no bounds'}; {len(self.rows)} literature rows>"
+
+    def presentation(self) -> tuple:
+        """Bounds, operating range, band at Lo and erratum (:mod:`.envelope_presentation`)."""
+        from actuator_design.domain.envelope_presentation import envelope_items
+
+        return envelope_items(self)
+
+    def to_frame(self):
+        """One row per bounded parameter (:func:`.envelope_presentation.envelope_frame`)."""
+        from actuator_design.domain.envelope_presentation import envelope_frame
+
+        return envelope_frame(self)
+
+    def plot(self, ax=None, *, part: str = "force_length"):
+        """The literature band of ``part`` (``force_length`` or ``force_velocity``).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        from actuator_design.domain import plotting
+
+        if part == "force_length":
+            return plotting.force_length_axes(ax, band=self.force_length_band)
+        return plotting.force_velocity_axes(ax, band=self.force_velocity_band)
 
     def to_dict(self, *, band_samples: int | None = 11) -> dict:
         """JSON-ready dict with ``bounds`` as ``[min, max]`` pairs and the band summaries."""

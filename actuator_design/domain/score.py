@@ -23,6 +23,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
+from actuator_design.domain.presentation import Reporting
+
 PASS, FAIL, INCOMPLETE = "pass", "fail", "incomplete"
 NOT_ASSESSED = "not assessed"
 
@@ -138,8 +140,8 @@ def part_status(criteria: tuple[Criterion, ...]) -> str:
     return PASS
 
 
-@dataclass(frozen=True)
-class Score:
+@dataclass(frozen=True, repr=False)
+class Score(Reporting):
     """A candidate compared with an envelope.
 
     Attributes
@@ -206,6 +208,42 @@ class Score:
             if self.group(prefix):
                 out[prefix] = self.group_status(prefix)
         return out
+
+    def __repr__(self) -> str:
+        return (f"<Score {self.candidate!r} against {self.envelope}: {self.verdict.upper()} {self.score:.1f}/100, "
+                f"{len(self.failures)} failed, {len(self.not_assessed)} not assessed of {len(self.criteria)}>")
+
+    def presentation(self, rank: int | None = None) -> tuple:
+        """The tables and lines ``actuator-design check`` prints (:mod:`.score_presentation`)."""
+        from actuator_design.domain.score_presentation import score_items
+
+        return score_items(self, rank)
+
+    def to_frame(self):
+        """One row per criterion: name, part, status, value, margin, unit, where, message."""
+        import pandas as pd
+
+        columns = ["name", "part", "status", "value", "margin", "unit", "where", "message"]
+        return pd.DataFrame([{k: c.to_dict()[k] for k in columns} for c in self.criteria], columns=columns)
+
+    def plot(self, ax=None):
+        """Each criterion's quality (0 failed … 1 passed with room), coloured by status.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        from actuator_design.domain.plotting import axes
+
+        ax = axes(ax)
+        colours = {PASS: "tab:green", FAIL: "tab:red", NOT_ASSESSED: "0.6"}
+        names = [c.name for c in self.criteria]
+        ax.barh(names, [c.quality for c in self.criteria], color=[colours[c.status] for c in self.criteria])
+        ax.set_xlim(0, 1)
+        ax.invert_yaxis()
+        ax.set_xlabel("quality (contribution to the score)")
+        ax.set_title(f"{self.candidate}: {self.verdict.upper()} {self.score:.1f}/100")
+        return ax
 
     def to_dict(self) -> dict:
         """JSON-ready dict with verdict, score, the criteria list and per-group status."""
