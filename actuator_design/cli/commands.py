@@ -25,3 +25,5 @@ def register(app: typer.Typer) -> None:
     app.command("extract")(extract_cmd.command)
     from actuator_design.cli import design_cmd
     app.add_typer(design_cmd.app, name="design")
+    from actuator_design.cli import timing_cmd
+    app.command("timing")(timing_cmd.command)

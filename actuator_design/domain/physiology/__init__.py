@@ -1,0 +1,9 @@
+"""Result objects of the muscle-physiology analyses: isometric timing, work loops, activation dynamics.
+
+Each result reports itself: a short ``repr``, ``report()`` (text), ``_repr_html_()``, ``to_dict()`` (the
+CLI's ``--json``, with ``schema_version``), ``to_frame()`` (a tidy DataFrame) and ``plot(ax=None)``.
+"""
+
+from actuator_design.domain.physiology.timing import TimingPoint, TimingResult, TrialTiming
+
+__all__ = ["TimingPoint", "TimingResult", "TrialTiming"]
