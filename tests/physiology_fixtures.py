@@ -67,3 +67,41 @@ def tetanus_signals(seed: int = 11, onset_s: float = 0.1, duration_s: float = 0.
     stim[starts] = 1
     stim[starts + 1] = 1
     return t, length, force, stim
+
+
+def work_loop_signals(seed: int = 5, frequency_hz: float = 10.0, cycles: int = 5, amplitude_mm: float = 1.5,
+                      damping_mn_s_per_mm: float = 4.0, stiffness_mn_per_mm: float = 60.0,
+                      rest_s: float = 0.05, stim_phase: float = 0.1):
+    """Length [mm], force [mN], stim of a sinusoidal work loop against a spring-damper actuator.
+
+    Length ``L0 + A sin(2π f t)`` for ``cycles`` cycles between rests of ``rest_s``; force
+    ``F0 + k (L − L0) + c · v`` with shortening velocity ``v = −dL/dt``, so the net work per cycle is
+    ``c π ω A²`` (ω = 2π f). Sensor noise 0.5 mN, servo wobble 1 µm at 180 Hz; a 4-pulse 300 Hz train
+    each cycle at ``stim_phase`` of a cycle after each length upcrossing.
+    """
+    rng = np.random.default_rng(seed)
+    period = 1.0 / frequency_hz
+    t = np.arange(int(round((2 * rest_s + cycles * period) * RATE_HZ))) / RATE_HZ
+    s = np.clip(t - rest_s, 0.0, cycles * period)
+    omega = 2 * np.pi * frequency_hz
+    length = 5.0 + amplitude_mm * np.sin(omega * s) + 0.001 * np.sin(2 * np.pi * 180.0 * t)
+    moving = (t > rest_s) & (t < rest_s + cycles * period)
+    shortening_mm_s = np.where(moving, -amplitude_mm * omega * np.cos(omega * s), 0.0)
+    force = 400.0 + stiffness_mn_per_mm * (length - 5.0) + damping_mn_s_per_mm * shortening_mm_s
+    force = force + rng.normal(0.0, 0.5, t.size)
+    length = length + rng.normal(0.0, 2e-4, t.size)
+    stim = np.zeros(t.size, dtype=int)
+    for k in range(cycles):
+        first = rest_s + (k + stim_phase) * period
+        for pulse in range(4):
+            i = int(round((first + pulse / 300.0) * RATE_HZ))
+            stim[i:i + 2] = 1
+    return t, length, force, stim
+
+
+def write_work_loop(path: Path, frequency_hz: float = 10.0, cycles: int = 5, **kwargs) -> Path:
+    """A DMC work-loop file with a Stimulus-Train and a Sine Wave step (amplitude 3 mm peak to peak)."""
+    t, length, force, stim = work_loop_signals(frequency_hz=frequency_hz, cycles=cycles, **kwargs)
+    protocol = [f"0.000000\tStimulus-Train\tStimulator\t.06, 300, 0.2, 4, {frequency_hz:g}\t",
+                f"0.050000\tSine Wave\tLength Out\t{frequency_hz:g},3,{cycles}\t", "0.000000\tStop\t\t\t"]
+    return write_ddf(path, length, force, stim, protocol)

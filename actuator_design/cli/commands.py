@@ -27,3 +27,5 @@ def register(app: typer.Typer) -> None:
     app.add_typer(design_cmd.app, name="design")
     from actuator_design.cli import timing_cmd
     app.command("timing")(timing_cmd.command)
+    from actuator_design.cli import workloop_cmd
+    app.command("workloop")(workloop_cmd.command)

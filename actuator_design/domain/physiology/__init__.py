@@ -5,5 +5,7 @@ CLI's ``--json``, with ``schema_version``), ``to_frame()`` (a tidy DataFrame) an
 """
 
 from actuator_design.domain.physiology.timing import TimingPoint, TimingResult, TrialTiming
+from actuator_design.domain.physiology.work_loops import CycleTrace, CycleWork, TrialWorkLoops, WorkLoopResult
 
-__all__ = ["TimingPoint", "TimingResult", "TrialTiming"]
+__all__ = ["TimingPoint", "TimingResult", "TrialTiming", "CycleTrace", "CycleWork", "TrialWorkLoops",
+           "WorkLoopResult"]
