@@ -2,11 +2,12 @@
 
 Public API::
 
-    from actuator_design.work.physiology import isometric_timing, analyze_work_loops, summarize_work_loops
+    from actuator_design.work.physiology import isometric_timing, analyze_work_loops, summarize_work_loops, fit_activation
 """
 
+from actuator_design.work.physiology.activation_fit import fit_activation
 from actuator_design.work.physiology.batch import summarize_work_loops, time_correct
 from actuator_design.work.physiology.timing import isometric_timing
 from actuator_design.work.physiology.workloop import analyze_work_loops
 
-__all__ = ["isometric_timing", "analyze_work_loops", "summarize_work_loops", "time_correct"]
+__all__ = ["fit_activation", "isometric_timing", "analyze_work_loops", "summarize_work_loops", "time_correct"]
