@@ -139,3 +139,17 @@ def test_bad_drive_is_refused(tmp_path):
     twitch = write_ddf(tmp_path / "tw.ddf", np.full(t.size, 5.0), 100.0 + np.arange(t.size) * 0.0, stim, [])
     with pytest.raises(ValidationError, match="too short to resolve"):
         fit_activation(twitch, model="first-order")
+
+
+def test_cli_prints_cited_criteria_and_json(tmp_path, run_cli):
+    t = np.arange(5000) * DT
+    q = _first_order_pulse(t, 0.1, 0.3, 0.030, 0.030)
+    path = _record(tmp_path, "t.ddf", 100 + 500 * q, _stim_train(t, 0.1, 0.3), 6)
+    done = run_cli("activation", path, "--model", "first-order")
+    assert done.returncode == 0, done.stderr
+    assert "Thelen (2003) 33.0 ms (tau 15 ms)" in done.stdout
+    doc = json.loads(run_cli("activation", path, "--model", "first-order", "--json").stdout)
+    assert doc["schema_version"] == 1 and doc["fits"][0]["model"] == "first-order"
+    nostim = write_ddf(tmp_path / "nostim.ddf", np.full(t.size, 5.0), np.full(t.size, 100.0), None, [])
+    done = run_cli("activation", nostim)
+    assert done.returncode == 3 and "nostim.ddf: trial 1: no stimulus" in done.stderr
