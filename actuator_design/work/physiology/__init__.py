@@ -6,8 +6,9 @@ Public API::
 """
 
 from actuator_design.work.physiology.activation_fit import fit_activation
+from actuator_design.work.physiology.efficiency import mechanical_efficiency, pneumatic_input_energy
 from actuator_design.work.physiology.batch import summarize_work_loops, time_correct
 from actuator_design.work.physiology.timing import isometric_timing
 from actuator_design.work.physiology.workloop import analyze_work_loops
 
-__all__ = ["fit_activation", "isometric_timing", "analyze_work_loops", "summarize_work_loops", "time_correct"]
+__all__ = ["mechanical_efficiency", "pneumatic_input_energy", "fit_activation", "isometric_timing", "analyze_work_loops", "summarize_work_loops", "time_correct"]
