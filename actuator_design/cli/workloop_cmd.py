@@ -125,9 +125,9 @@ def _print(result, written) -> None:
 
     out = console()
     for t in result.trials:
-        out.print(f"{t.source}, trial {t.to_dict()['trial']}: {t.cycle_definition} cycles at {t.cycle_frequency_hz:g} Hz "
-                  f"({t.cycle_frequency_source}; signal {t.signal_frequency_hz:.3g} Hz), {t.total_cycles} complete",
-                  markup=False)
+        out.print(f"{t.source}, trial {t.to_dict()['trial']}: {t.cycle_definition} cycles at "
+                  f"{t.cycle_frequency_hz:g} Hz ({t.cycle_frequency_source}; signal {t.signal_frequency_hz:.3g} Hz), "
+                  f"{t.total_cycles} complete", markup=False)
         table = Table(box=box.SIMPLE_HEAD)
         for name in ("cycle", "work\n[mJ]", "W·f\n[mW]", "workloopR power\n[mW]", "stim phase\n[%]"):
             table.add_column(escape(name), justify="right")
