@@ -16,7 +16,7 @@ GROUPS = {"rig": o.RIG_OPTIONS, "extract": o.EXTRACT_OPTIONS, "fit": o.FIT_OPTIO
           "envelope": o.ENVELOPE_OPTIONS, "compare": o.COMPARE_OPTIONS}
 #: The commands expected in each group (a new command must be placed, or this test fails).
 EXPECTED = {
-    "rig": {"import", "inspect", "extract", "fit", "report"},
+    "rig": {"import", "inspect", "extract", "fit", "report", "timing", "workloop", "activation"},
     "extract": {"extract", "fit", "report"},
     "fit": {"fit", "report"},
     "envelope": {"check", "report", "design predict", "design search"},

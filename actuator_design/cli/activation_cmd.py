@@ -8,8 +8,9 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
+from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
 from actuator_design.cli.rig_options import (
-    FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
+    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
 )
 
 
@@ -21,7 +22,8 @@ def command(
     drive: str = typer.Option("auto", "--drive", metavar="auto|stim|activation",
                               help="Model input: the stim channel or the activation (valve/pressure command)."),
     max_delay: float = typer.Option(5.0, "--max-delay", metavar="MS", help="Largest delay fitted [ms]."),
-    format: Optional[str] = FormatOption,
+    reader: Optional[str] = ReaderOption,
+    old_format: Optional[str] = OldReaderOption,
     map_items: Optional[List[str]] = MapOption,
     profile: Optional[Path] = ProfileOption,
     sheet: Optional[str] = SheetOption,
@@ -32,6 +34,7 @@ def command(
     Prints the time constants, the 10-90 % rise and 90-10 % fall of the fitted model, and each against
     the cited skeletal-muscle values (Thelen 2003; MuJoCo's defaults) with both bandwidths.
     """
+    format = reader_name(reader, old_format)
     from actuator_design.errors import UsageError
     from actuator_design.work.physiology import fit_activation
 

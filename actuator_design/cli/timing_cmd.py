@@ -8,8 +8,9 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
+from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
 from actuator_design.cli.rig_options import (
-    FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
+    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
 )
 
 
@@ -30,7 +31,8 @@ def command(
     rigfiles: List[str] = typer.Argument(..., metavar="RIGFILE...", help="Rig files with force and stim."),
     rise: str = typer.Option("10,90", "--rise", metavar="P1,P2,...", help="Rising set points [%]."),
     relax: str = typer.Option("90,50", "--relax", metavar="P1,P2,...", help="Relaxing set points [%]."),
-    format: Optional[str] = FormatOption,
+    reader: Optional[str] = ReaderOption,
+    old_format: Optional[str] = OldReaderOption,
     map_items: Optional[List[str]] = MapOption,
     profile: Optional[Path] = ProfileOption,
     sheet: Optional[str] = SheetOption,
@@ -44,6 +46,7 @@ def command(
     Times are on the recording's clock (first sample at 0 s) and on workloopR's, which counts samples
     from 1 (one sample later). A tetanus also gets its relaxation after the stimulus ends.
     """
+    format = reader_name(reader, old_format)
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.physiology import isometric_timing
 

@@ -8,8 +8,9 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
+from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
 from actuator_design.cli.rig_options import (
-    FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
+    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
 )
 
 
@@ -42,7 +43,8 @@ def command(
                                               help="Cycle frequency [Hz] (default: the protocol's Sine Wave)."),
     power: str = typer.Option("work-rate", "--power", metavar="work-rate|workloopr",
                               help="Net power: work x frequency (default) or workloopR's filtered mean(F*v)."),
-    format: Optional[str] = FormatOption,
+    reader: Optional[str] = ReaderOption,
+    old_format: Optional[str] = OldReaderOption,
     map_items: Optional[List[str]] = MapOption,
     profile: Optional[Path] = ProfileOption,
     sheet: Optional[str] = SheetOption,
@@ -62,6 +64,7 @@ def command(
     Both powers are always reported; --power chooses which is the net power. Gear ratio and position
     inversion come from the rig profile (gear_ratio and sign of the length and force columns).
     """
+    format = reader_name(reader, old_format)
     from actuator_design.errors import UsageError
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.physiology import analyze_work_loops
