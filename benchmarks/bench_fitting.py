@@ -114,7 +114,7 @@ def run(sizes, *, repeats: int, naive_max: int, alt_max: int, small_fits: int) -
         length, force = force_length_data(n, rng)
         limit, r = time_call(lambda: reduce_force_length(length, force), repeats=reps)
         out.append(Measurement("force-length fit", "one-pass reduction (limit)", n, limit, r))
-        t, r = time_call(lambda: fit_force_length(length, force, lo=LO_M, f_lo=FLO_N, bounds="klute2002"),
+        t, r = time_call(lambda: fit_force_length(length, force, lo=LO_M, f0=FLO_N, bounds="klute2002"),
                          repeats=reps)
         out.append(Measurement("force-length fit", "actuator_design fit", n, t, r, ratio_to="reduction",
                                ratio=t / limit, note="target <= 1.2x at n >= 1e6"))
@@ -162,7 +162,7 @@ def run(sizes, *, repeats: int, naive_max: int, alt_max: int, small_fits: int) -
 
     # Per-fit overhead of many small fits (1000 samples each), DPP problem reused.
     sets = [force_length_data(1000, rng) for _ in range(small_fits)]
-    t, r = time_call(lambda: [fit_force_length(l, f, lo=LO_M, f_lo=FLO_N, bounds="klute2002") for l, f in sets],
+    t, r = time_call(lambda: [fit_force_length(l, f, lo=LO_M, f0=FLO_N, bounds="klute2002") for l, f in sets],
                      repeats=3)
     out.append(Measurement("repeated small fits", f"{small_fits} force-length fits x 1000 samples, per fit",
                            small_fits, t / small_fits, r, note="target <= 3 ms"))

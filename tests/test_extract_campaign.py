@@ -114,7 +114,7 @@ def test_chain_recovers_the_force_length_law(campaign, truth, variant):
     lo, f_lo = float(length[np.argmax(force)]), float(force.max())
     assert lo == pytest.approx(norm["lo_m"], abs=LENGTH_TOL_M)
     assert f_lo == pytest.approx(norm["f_lo_n"], abs=ISOMETRIC_FORCE_TOL_N)
-    fit = fit_force_length(length, force, lo=lo, f_lo=f_lo)
+    fit = fit_force_length(length, force, lo=lo, f0=f_lo)
     k_true = _tondu_lopez_eq1(truth["muscle"], norm["lo_m"])
     assert (fit.k1, fit.k2, fit.k3) == pytest.approx(k_true, abs=0.03)
     l = np.linspace(0.8, 1.0, 11)

@@ -42,7 +42,7 @@ vertices = st.floats(0.85, 1.15)
 def test_recovers_parameters_within_six_standard_deviations(k1, l_peak, seed):
     k_true = parabola_from_vertex(k1, l_peak)
     length, force = force_length_samples(k_true, LO, FLO, seed=seed)
-    fit = fit_force_length(length, force, lo=LO, f_lo=FLO)
+    fit = fit_force_length(length, force, lo=LO, f0=FLO)
     sd = np.sqrt(np.diag(np.array(fit.quality.covariance)))
     assert np.all(np.abs(_k(fit) - k_true) <= 6 * sd)
     assert fit.solver == "closed-form" and fit.active_bounds == ()
@@ -53,7 +53,7 @@ def test_recovers_parameters_within_six_standard_deviations(k1, l_peak, seed):
 def test_bounded_fit_agrees_with_lsq_linear_and_reports_its_active_bounds(k1, l_peak, seed):
     k_true = parabola_from_vertex(k1, l_peak)
     length, force = force_length_samples(k_true, LO, FLO, seed=seed)
-    fit = fit_force_length(length, force, lo=LO, f_lo=FLO, bounds="klute2002")
+    fit = fit_force_length(length, force, lo=LO, f0=FLO, bounds="klute2002")
     ref = _lsq_linear_reference(length, force, LO, FLO, KLUTE)
     _close(_k(fit), ref.x)
     expected_active = {(p, "lower" if m < 0 else "upper")
@@ -66,7 +66,7 @@ def test_bounded_fit_agrees_with_lsq_linear_and_reports_its_active_bounds(k1, l_
 def test_outside_envelope_data_hits_the_bounds():
     k_true = parabola_from_vertex(-20.0, 1.0)          # k1 = -20 < -13.5
     length, force = force_length_samples(k_true, LO, FLO, seed=3)
-    fit = fit_force_length(length, force, lo=LO, f_lo=FLO, bounds="klute2002")
+    fit = fit_force_length(length, force, lo=LO, f0=FLO, bounds="klute2002")
     assert fit.k1 == pytest.approx(-13.5, abs=1e-9)
     assert ("k1", "lower") in {(b.param, b.side) for b in fit.active_bounds}
     assert fit.solver == "CLARABEL" and fit.status == "optimal"
@@ -89,7 +89,7 @@ def test_unknown_lo_and_flo_match_numpy_polyfit_vertex():
 def test_covariance_matches_curve_fit():
     k_true = parabola_from_vertex(-8.0, 1.0)
     length, force = force_length_samples(k_true, LO, FLO, n=60, noise=0.02, seed=9)
-    fit = fit_force_length(length, force, lo=LO, f_lo=FLO)
+    fit = fit_force_length(length, force, lo=LO, f0=FLO)
     popt, pcov = curve_fit(lambda l, a, b, c: a * l * l + b * l + c, length / LO, force / FLO)
     _close(_k(fit), popt, rtol=1e-8)
     _close(np.array(fit.quality.covariance), pcov, rtol=1e-6)
@@ -134,17 +134,17 @@ def test_rescaled_units_give_the_same_normalized_parameters(factor):
 def test_reordering_samples_does_not_change_the_fit():
     length, force = force_length_samples(parabola_from_vertex(-15.0, 1.0), LO, FLO, seed=4)
     perm = np.random.default_rng(0).permutation(length.size)
-    a = fit_force_length(length, force, lo=LO, f_lo=FLO, bounds="klute2002")
-    b = fit_force_length(length[perm], force[perm], lo=LO, f_lo=FLO, bounds="klute2002")
+    a = fit_force_length(length, force, lo=LO, f0=FLO, bounds="klute2002")
+    b = fit_force_length(length[perm], force[perm], lo=LO, f0=FLO, bounds="klute2002")
     _close(_k(b), _k(a), rtol=1e-10)
 
 
 def test_duplicated_samples_count_as_weight_two():
     length, force = force_length_samples(parabola_from_vertex(-9.0, 1.0), LO, FLO, n=50, seed=6)
-    dup = fit_force_length(np.r_[length, length[:10]], np.r_[force, force[:10]], lo=LO, f_lo=FLO)
+    dup = fit_force_length(np.r_[length, length[:10]], np.r_[force, force[:10]], lo=LO, f0=FLO)
     weights = np.ones(50)
     weights[:10] = 2.0
-    weighted = fit_force_length(length, force, lo=LO, f_lo=FLO, weights=weights)
+    weighted = fit_force_length(length, force, lo=LO, f0=FLO, weights=weights)
     _close(_k(dup), _k(weighted), rtol=1e-10)
     assert dup.quality.n == 60 and weighted.quality.n == 50
 
@@ -152,8 +152,8 @@ def test_duplicated_samples_count_as_weight_two():
 def test_chunked_reduction_equals_one_pass():
     length, force = force_length_samples(parabola_from_vertex(-9.0, 1.0), LO, FLO, n=1000, seed=7)
     chunks = [(length[i:i + 137], force[i:i + 137]) for i in range(0, 1000, 137)]
-    whole = solve_force_length(reduce_force_length(length, force), lo=LO, f_lo=FLO)
-    streamed = solve_force_length(reduce_chunks(chunks, reduce_force_length), lo=LO, f_lo=FLO)
+    whole = solve_force_length(reduce_force_length(length, force), lo=LO, f0=FLO)
+    streamed = solve_force_length(reduce_chunks(chunks, reduce_force_length), lo=LO, f0=FLO)
     _close(_k(streamed), _k(whole), rtol=1e-10)
     assert streamed.quality.n == 1000
     assert streamed.quality.rms_n == pytest.approx(whole.quality.rms_n, rel=1e-8)
@@ -161,7 +161,7 @@ def test_chunked_reduction_equals_one_pass():
 
 def test_rms_and_r2_match_direct_residuals():
     length, force = force_length_samples(parabola_from_vertex(-9.0, 1.0), LO, FLO, seed=8)
-    fit = fit_force_length(length, force, lo=LO, f_lo=FLO)
+    fit = fit_force_length(length, force, lo=LO, f0=FLO)
     l = length / LO
     resid = force - FLO * (fit.k1 * l * l + fit.k2 * l + fit.k3)
     assert fit.quality.rms_n == pytest.approx(np.sqrt(np.mean(resid**2)), rel=1e-8)
@@ -174,20 +174,20 @@ def test_monotonic_mckibben_curve_warns_about_residual_structure():
     rng = np.random.default_rng(1)
     length = np.linspace(0.15, 0.20, 80)
     force = 300.0 * (1 - np.exp(-(length - 0.145) / 0.004)) + rng.normal(0, 0.5, length.size)
-    fit = fit_force_length(length, force, lo=0.2, f_lo=300.0)
+    fit = fit_force_length(length, force, lo=0.2, f0=300.0)
     assert any("residuals are systematic" in w for w in fit.quality.warnings)
 
 
 def test_vertex_outside_the_data_warns_that_lo_is_extrapolated():
     k_true = parabola_from_vertex(-5.0, 1.0)
     length, force = force_length_samples(k_true, LO, FLO, seed=1, l_range=(0.7, 0.9))
-    fit = fit_force_length(length, force, lo=LO, f_lo=FLO)
+    fit = fit_force_length(length, force, lo=LO, f0=FLO)
     assert any("outside the measured lengths" in w for w in fit.quality.warnings)
 
 
 def test_clean_parabola_gives_no_warning():
     length, force = force_length_samples(parabola_from_vertex(-9.0, 1.0), LO, FLO, seed=12)
-    assert fit_force_length(length, force, lo=LO, f_lo=FLO).quality.warnings == ()
+    assert fit_force_length(length, force, lo=LO, f0=FLO).quality.warnings == ()
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
@@ -206,7 +206,7 @@ def test_non_finite_samples_are_rejected(bad):
 ])
 def test_degenerate_designs_are_validation_errors(length, force, match):
     with pytest.raises(ValidationError, match=match):
-        fit_force_length(length, force, lo=0.027, f_lo=0.29)
+        fit_force_length(length, force, lo=0.027, f0=0.29)
 
 
 def test_convex_data_with_unknown_lo_is_a_fit_error():
@@ -239,12 +239,12 @@ def test_infeasible_solver_status_is_a_fit_error_naming_the_bounds():
 def test_malformed_bounds_are_validation_errors(bounds, match):
     length, force = force_length_samples(parabola_from_vertex(-9.0, 1.0), LO, FLO)
     with pytest.raises(ValidationError, match=match):
-        fit_force_length(length, force, lo=LO, f_lo=FLO, bounds=bounds)
+        fit_force_length(length, force, lo=LO, f0=FLO, bounds=bounds)
 
 
 def test_open_sided_bound_binds_only_where_given():
     length, force = force_length_samples(parabola_from_vertex(-20.0, 1.0), LO, FLO, seed=2)
-    fit = fit_force_length(length, force, lo=LO, f_lo=FLO, bounds={"k1": (-10.0, None)})
+    fit = fit_force_length(length, force, lo=LO, f0=FLO, bounds={"k1": (-10.0, None)})
     ref = _lsq_linear_reference(length, force, LO, FLO, {"k1": (-10.0, np.inf)})
     _close(_k(fit), ref.x)
     assert [(b.param, b.side) for b in fit.active_bounds] == [("k1", "lower")]

@@ -20,6 +20,7 @@ a saved fit scores exactly what ``report`` scores. A bounded, evenly thinned cop
 from __future__ import annotations
 
 import itertools
+import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -29,6 +30,7 @@ from actuator_design.domain.assessment import TrialTrace
 from actuator_design.domain.fit_result import FitReport
 from actuator_design.errors import InputFileError
 from actuator_design.work.options import PipelineOptions
+from actuator_design.work.rigs.tidy import ATTRS_KEY
 
 #: Samples per trial kept for the report's trace figures.
 TRACE_SAMPLES = 200
@@ -184,6 +186,18 @@ def _open(path: Path, options: PipelineOptions):
                       profile=rig.profile)
 
 
+def bench_item(item, index: int = 0, units: str | None = None):
+    """``(name, item)``: a path as a :class:`~pathlib.Path`, or a DataFrame as a tidy table in SI
+    (:func:`~actuator_design.work.rigs.frames.tidy_frame`) named ``DataFrame N``."""
+    if isinstance(item, (str, os.PathLike)):
+        return Path(item), Path(item)
+    from actuator_design.work.rigs.frames import tidy_frame
+
+    name = f"DataFrame {index + 1}"
+    table = tidy_frame(item, units=units, source=name)
+    return Path(table.attrs[ATTRS_KEY].get("source") or name), table
+
+
 def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
     """The load and extract stages alone: every file's steady-state points, in file then trial order.
 
@@ -200,8 +214,10 @@ def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
     """
     options = options or PipelineOptions()
     points: list = []
-    for path in (Path(p) for p in paths):
-        found, _ = extract_recording(_open(path, options).table(), path, options, len(points))
+    for index, item in enumerate(paths):
+        name, item = bench_item(item, index)
+        table = _open(item, options).table() if isinstance(item, Path) else item
+        found, _ = extract_recording(table, name, options, len(points))
         points.extend(found)
     return tuple(points)
 
@@ -211,8 +227,9 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
 
     Parameters
     ----------
-    paths : sequence of path-like
-        Rig recordings and tidy tables of points, in any format the importer reads.
+    paths : sequence of path-like or pandas.DataFrame
+        Rig recordings and tidy tables of points, in any format the importer reads, or DataFrames
+        with unit-labelled columns (:func:`~actuator_design.work.rigs.frames.tidy_frame`).
     options : PipelineOptions, optional
 
     Returns
@@ -227,28 +244,29 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
         The maximal-level fit fails.
     """
     options = options or PipelineOptions()
-    paths = [Path(p) for p in paths]
+    items = [bench_item(p, i) for i, p in enumerate(paths)]
     points, traces, streams, metadata = [], [], [], []
     columns: set = set()
-    for path in paths:
-        stream = _open(path, options)
-        metadata.append(stream.metadata)
-        columns.update(stream.columns)
-        if "time" in stream.columns:
-            found, found_traces = extract_recording(stream.table(), path, options, len(points))
+    for name, item in items:
+        stream = _open(item, options) if isinstance(item, Path) else None
+        metadata.append(stream.metadata if stream else item.attrs[ATTRS_KEY])
+        have = list(stream.columns if stream else item.columns)
+        columns.update(have)
+        if "time" in have:
+            found, found_traces = extract_recording(stream.table() if stream else item, name, options, len(points))
             points.extend(found)
             traces.extend(found_traces)
         else:
-            streams.append(stream.chunks)
+            streams.append(stream.chunks if stream else [item])
     sources = list(streams)
     if points:
         sources.append([points_table(points)])
         columns.update(sources[-1][0].columns)
+    source = ", ".join(options.display_names.get(str(name), str(name)) for name, _ in items)
     if not sources:
         raise InputFileError("no steady-state points were extracted; check the recording's trials with "
-                             "`actuator-design extract`", source=", ".join(str(p) for p in paths))
+                             "`actuator-design extract`", source=source)
     display = _DisplaySample()
-    source = ", ".join(options.display_names.get(str(p), str(p)) for p in paths)
     report = _fit(display.tap(itertools.chain.from_iterable(sources)), options, source)
     report = _with_samples(report, points, options, source)
     return BenchData(report, display.table(columns), tuple(traces), tuple(metadata))

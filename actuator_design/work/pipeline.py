@@ -349,19 +349,29 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
     from actuator_design.work.bench_fit import fit_bench
 
     options = options or PipelineOptions()
-    paths = [Path(p) for p in inputs]
-    if not paths:
+    inputs = list(inputs)
+    if not inputs:
         raise UsageError("no input files; give rig files, a tidy table, a fit JSON or candidate files")
     envelope = options.envelope.resolve()
-    records: dict[Path, InputFile] = {}
+    records: dict = {}
     candidates: list[Candidate] = []
-    bench: list[Path] = []
+    bench: list = []
+    bench_names: list[Path] = []
     fit: FitReport | None = None
-    for path in paths:
+    paths = []
+    for index, item in enumerate(inputs):
+        if not isinstance(item, (str, os.PathLike)):
+            paths.append(_frame_key(item, index, records))
+            bench.append(item)
+            bench_names.append(paths[-1])
+            continue
+        path = Path(item)
+        paths.append(path)
         _sha256(path)  # a missing file, a directory or an unreadable one is refused before it is parsed
         role, doc = read_input(path)
         if role == "bench":
             bench.append(path)
+            bench_names.append(path)
             continue
         if role == "fit" and fit is not None:
             raise UsageError("more than one fit result given; pass one fit JSON per report", source=path)
@@ -377,13 +387,32 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
         bench_data = fit_bench(bench, options)
         fit = bench_data.fit
         for path, meta in zip(bench, bench_data.metadata):
-            sha, size = _sha256(path)
-            records[path] = _bench_provenance(path, options.display(path), sha, size, meta)
-        candidates.insert(0, fit_candidate(fit, bench))
+            if isinstance(path, (str, os.PathLike)):
+                sha, size = _sha256(Path(path))
+                records[Path(path)] = _bench_provenance(Path(path), options.display(path), sha, size, meta)
+        candidates.insert(0, fit_candidate(fit, bench_names))
         points = measured_points(bench_data.table, fit, options.fit.isometric_velocity_m_s)
     elif fit is not None and fit.points:
         points = measured_points(_points_rows(fit.points), fit, options.fit.isometric_velocity_m_s)
     return _assessment(candidates, envelope, fit, points, bench_data, records, paths, options, __version__)
+
+
+def _frame_key(frame, index: int, records: dict) -> Path:
+    """Record a DataFrame input's provenance (a SHA-256 of its contents) under the name ``DataFrame N``."""
+    import hashlib
+
+    import pandas as pd
+
+    from actuator_design.work.rigs.frames import tidy_frame
+
+    name = f"DataFrame {index + 1}"
+    table = tidy_frame(frame, source=name)
+    digest = hashlib.sha256(pd.util.hash_pandas_object(table, index=False).to_numpy().tobytes()).hexdigest()
+    meta = table.attrs.get("actuator_design", {})
+    records[Path(name)] = InputFile(name, name, "bench", digest, int(table.memory_usage(index=False).sum()),
+                                    reader="dataframe", units={k: v for k, v in (meta.get("units") or {}).items()
+                                                               if v is not None})
+    return Path(name)
 
 
 def _points_rows(points) -> dict:

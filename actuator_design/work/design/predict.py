@@ -217,7 +217,7 @@ def predict_design(design: Design, envelope=None, settings: CompareSettings | No
 
     lfit = length_grid(envelope.length_range)
     fl_fit = fit_force_length(lfit * lo_m, f_lo * force_length_normalized(batch, norm, lfit)[0],
-                              lo=lo_m, f_lo=f_lo, source=src)
+                              lo=lo_m, f0=f_lo, source=src)
     f_grid = force_velocity_normalized(batch, norm, VELOCITY_GRID)
     a, b = (float(x[0]) for x in hill_constants(f_grid))
     hill_f = b * (1.0 + a) / (VELOCITY_GRID + b) - a

@@ -37,7 +37,7 @@ MIN_RELATIVE_LENGTH_SPAN = 2e-3
 EQUAL_LENGTHS_RELATIVE = 1e-12
 
 
-def fit_force_length(length, force, *, lo=None, f_lo=None, bounds=None, weights=None,
+def fit_force_length(length, force, *, lo=None, f0=None, bounds=None, weights=None,
                      activation=None, source=None) -> ForceLengthFit:
     """Fit eq (1) to isometric force-length samples.
 
@@ -49,7 +49,7 @@ def fit_force_length(length, force, *, lo=None, f_lo=None, bounds=None, weights=
         Isometric force [N].
     lo : float, optional
         Optimal length Lo [same unit as ``length``]. None: the vertex of the fitted quadratic.
-    f_lo : float, optional
+    f0 : float, optional
         Maximal isometric force FLo [N]. None: the fitted force at Lo (the peak when Lo is the vertex).
     bounds : None, str or mapping, optional
         None/``"none"``, an envelope name (``"klute2002"``: eq 3a-3c) or ``{"k1": (lo, hi), ...}``.
@@ -68,12 +68,12 @@ def fit_force_length(length, force, *, lo=None, f_lo=None, bounds=None, weights=
     ------
     ValidationError
         NaN/inf, fewer than 3 samples, all lengths equal or within 0.1 % of each other, too few
-        distinct lengths, non-positive ``lo``/``f_lo``.
+        distinct lengths, non-positive ``lo``/``f0``.
     FitError
         Data not concave with Lo unknown, bounds that cannot be met, solver failure.
     """
     stats = reduce_force_length(length, force, weights, source=source)
-    return solve_force_length(stats, lo=lo, f_lo=f_lo, bounds=bounds, activation=activation, source=source)
+    return solve_force_length(stats, lo=lo, f0=f0, bounds=bounds, activation=activation, source=source)
 
 
 def _check_design(stats: SufficientStats, source) -> None:
@@ -137,11 +137,11 @@ def _check_sum_feasible(limits, resolved) -> None:
     highs = sum(limits.get(p, (-math.inf, math.inf))[1] for p in FORCE_LENGTH_PARAMS)
     if not lows <= 1.0 <= highs:
         raise FitError(f"{resolved.describe()} cannot be met when FLo is the fitted force at Lo, which "
-                       f"forces k1 + k2 + k3 = 1 (bounds allow {lows:g} to {highs:g}); give f_lo (--f0) or "
+                       f"forces k1 + k2 + k3 = 1 (bounds allow {lows:g} to {highs:g}); give f0 (--f0) or "
                        "widen the bounds")
 
 
-def solve_force_length(stats: SufficientStats, *, lo=None, f_lo=None, bounds=None, activation=None,
+def solve_force_length(stats: SufficientStats, *, lo=None, f0=None, bounds=None, activation=None,
                        source=None) -> ForceLengthFit:
     """Solve eq (1) from force-length :class:`SufficientStats` (see :func:`fit_force_length`).
 
@@ -149,7 +149,7 @@ def solve_force_length(stats: SufficientStats, *, lo=None, f_lo=None, bounds=Non
     ----------
     stats : SufficientStats
         From :func:`reduce_force_length` (or merged chunks).
-    lo, f_lo, bounds, activation, source
+    lo, f0, bounds, activation, source
         As in :func:`fit_force_length`.
 
     Returns
@@ -159,7 +159,7 @@ def solve_force_length(stats: SufficientStats, *, lo=None, f_lo=None, bounds=Non
     if stats.kind != "force_length":
         raise ValidationError(f"expected force-length statistics, got {stats.kind!r}")
     lo = positive_or_none(lo, "lo", source)
-    f_lo = positive_or_none(f_lo, "f_lo", source)
+    f0 = positive_or_none(f0, "f0", source)
     _check_design(stats, source)
     resolved = resolve_bounds(bounds, FORCE_LENGTH_PARAMS)
     moments = stats.moments / stats.sum_w
@@ -175,7 +175,7 @@ def solve_force_length(stats: SufficientStats, *, lo=None, f_lo=None, bounds=Non
         phi = theta_free + shift
         if phi[2] >= 0:
             raise FitError(f"force-length data is not concave (fitted curvature {phi[2] * stats.y_scale / stats.x_scale ** 2:.4g} "
-                           "N/m^2 >= 0), so Lo cannot be taken at a peak; pass lo (--lo) and f_lo (--f0)",
+                           "N/m^2 >= 0), so Lo cannot be taken at a peak; pass lo (--lo) and f0 (--f0)",
                            source=source)
         lo = stats.x_ref + stats.x_scale * (-phi[1] / (2.0 * phi[2]))
         lo_source = "vertex"
@@ -186,27 +186,27 @@ def solve_force_length(stats: SufficientStats, *, lo=None, f_lo=None, bounds=Non
             notes.append("Lo is the vertex of the unconstrained quadratic, held fixed in the bounded fit")
     M = _k_map(lo, stats)
     e = _at(lo, stats)
-    f0_source = "given" if f_lo is not None else ("peak" if lo_source == "vertex" else "fit at Lo")
-    if f_lo is None and resolved.limits:
+    f0_source = "given" if f0 is not None else ("peak" if lo_source == "vertex" else "fit at Lo")
+    if f0 is None and resolved.limits:
         _check_sum_feasible(resolved.limits, resolved)
-    G, h, labels = _constraints(resolved.limits, M, None if f_lo is not None else e,
-                                None if f_lo is None else f_lo / stats.y_scale)
+    G, h, labels = _constraints(resolved.limits, M, None if f0 is not None else e,
+                                None if f0 is None else f0 / stats.y_scale)
     solution = solve_constrained_lsq(R, q, G if len(G) else None, h - G @ shift if len(G) else None,
                                      describe_bounds=resolved.describe())
     theta = solution.theta
     phi = theta + shift
     f_fit = stats.y_scale * float(e @ phi)
-    flo = f_lo if f_lo is not None else f_fit
+    flo = f0 if f0 is not None else f_fit
     if flo <= 0:
         raise FitError(f"the fitted force at Lo = {lo:g} is {f_fit:.4g} N, not positive; check the data "
-                       "or pass lo (--lo) and f_lo (--f0)", source=source)
+                       "or pass lo (--lo) and f0 (--f0)", source=source)
     k = stats.y_scale * (M @ phi) / flo
     l_peak = -k[1] / (2 * k[0]) if k[0] != 0 else math.nan
     f_peak = k[2] - k[1] ** 2 / (4 * k[0]) if k[0] != 0 else math.nan
 
     active = tuple(ActiveBound(label[0], label[1], float(label[2]), float(solution.duals[i]))
                    for i, label in enumerate(labels) if solution.active[i])
-    quality = _quality(stats, gram, target, moments, theta, theta_free, shift, lo, f_lo, lo_source, flo)
+    quality = _quality(stats, gram, target, moments, theta, theta_free, shift, lo, f0, lo_source, flo)
     l_min, l_max = stats.x_min / lo, stats.x_max / lo
     if k[0] < 0 and not (l_min <= l_peak <= l_max):
         quality = _with_warning(quality, (
@@ -237,7 +237,7 @@ def _rss(moments_yy, gram, target, theta):
     return max(float(moments_yy - 2.0 * theta @ target + theta @ gram @ theta), 0.0)
 
 
-def _quality(stats, gram, target, moments, theta, theta_free, shift, lo, f_lo, lo_source, flo) -> FitQuality:
+def _quality(stats, gram, target, moments, theta, theta_free, shift, lo, f0, lo_source, flo) -> FitQuality:
     """RMS, R^2, covariance of k (and derived Lo, FLo) and the lack-of-fit test."""
     yy = moments[-1, -1]
     rss = _rss(yy, gram, target, theta)                  # per unit weight, scaled force
@@ -246,7 +246,7 @@ def _quality(stats, gram, target, moments, theta, theta_free, shift, lo, f_lo, l
     rms_n = stats.y_scale * math.sqrt(rss)
     r2 = 1.0 - rss / sst if sst > 0 else math.nan
 
-    names = ["k1", "k2", "k3"] + (["lo_mm"] if lo_source == "vertex" else []) + (["f0_n"] if f_lo is None else [])
+    names = ["k1", "k2", "k3"] + (["lo_mm"] if lo_source == "vertex" else []) + (["f0_n"] if f0 is None else [])
 
     def derived(theta_c):
         phi = theta_c + shift
@@ -254,13 +254,13 @@ def _quality(stats, gram, target, moments, theta, theta_free, shift, lo, f_lo, l
         alpha = lo_c / stats.x_scale
         beta = -stats.x_ref / stats.x_scale
         t1 = alpha + beta
-        f_c = f_lo if f_lo is not None else stats.y_scale * (phi[0] + phi[1] * t1 + phi[2] * t1 * t1)
+        f_c = f0 if f0 is not None else stats.y_scale * (phi[0] + phi[1] * t1 + phi[2] * t1 * t1)
         g = stats.y_scale / f_c
         out = [g * phi[2] * alpha * alpha, g * (phi[1] * alpha + 2 * phi[2] * alpha * beta),
                g * (phi[0] + phi[1] * beta + phi[2] * beta * beta)]
         if lo_source == "vertex":
             out.append(lo_c * 1e3)
-        if f_lo is None:
+        if f0 is None:
             out.append(f_c)
         return np.array(out)
 

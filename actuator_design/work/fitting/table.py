@@ -246,7 +246,7 @@ def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activati
             notes.append(f"{prefix}force-length not fitted: no isometric rows")
         else:
             fl = _attempt("force_length", lambda: solve_force_length(
-                stats, lo=lo, f_lo=f0, bounds=bounds, activation=activation, source=source),
+                stats, lo=lo, f0=f0, bounds=bounds, activation=activation, source=source),
                 strict, notes, label, maximal)
     if want_fv:
         samples = _fv_samples(acc, key_members)

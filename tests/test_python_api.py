@@ -1,0 +1,121 @@
+"""The Python API: what a notebook user has in, self-reporting results out, the CLI's answers."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import actuator_design as ad
+from actuator_design.cli.main import main
+from actuator_design.errors import UnitError
+from actuator_design.resources import data_file
+from report_inputs import write_tidy_table
+
+BENCH = data_file("bench")
+CAMPAIGN = [BENCH / "mckibben_bare_isometric.csv", BENCH / "mckibben_bare_quick_release.tdms"]
+
+
+@pytest.fixture
+def table_mm(tmp_path):
+    return pd.read_csv(write_tidy_table(tmp_path / "t.csv"))
+
+
+def _si(frame_mm):
+    return pd.DataFrame({"length": frame_mm["length [mm]"] / 1e3, "force": frame_mm["force [N]"],
+                         "velocity": frame_mm["velocity [mm/s]"] / 1e3})
+
+
+def test_a_dataframe_in_mm_and_the_same_data_in_si_give_the_same_fit(table_mm):
+    in_mm = ad.fit(table_mm)
+    in_si = ad.fit(_si(table_mm), units="SI")
+    assert in_mm.force_length.k1 == pytest.approx(in_si.force_length.k1, rel=1e-12)
+    assert in_mm.force_length.lo_m == pytest.approx(in_si.force_length.lo_m, rel=1e-12)
+    assert in_mm.force_velocity.a_rel == pytest.approx(in_si.force_velocity.a_rel, rel=1e-9)
+    assert in_mm.force_length.lo_m == pytest.approx(0.150, rel=0.01)   # mm read as mm, not as m
+
+
+def test_a_unitless_dataframe_is_refused(table_mm):
+    with pytest.raises(UnitError, match=r"column 'length' has no unit.*'length \[mm\]'.*units=\"SI\""):
+        ad.fit(_si(table_mm))
+
+
+def test_the_api_fit_equals_the_cli_json(tmp_path, capsys):
+    path = write_tidy_table(tmp_path / "t.csv")
+    assert main(["fit", str(path), "--json"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    cli.pop("schema_version")
+    doc = ad.fit(path).to_dict()
+    doc.pop("schema_version")
+    assert doc == cli
+
+
+def test_the_api_check_and_assess_equal_the_cli_json(tmp_path, capsys):
+    fit_path = tmp_path / "fit.json"
+    assert main(["fit", *map(str, CAMPAIGN), "--lo", "300", "-o", str(fit_path)]) == 0
+    capsys.readouterr()
+    assert main(["check", str(fit_path), "--json"]) == 1
+    cli = json.loads(capsys.readouterr().out)["candidates"][0]
+    cli.pop("rank")
+    assert ad.check(fit_path).to_dict() == cli
+    assert ad.check(ad.fit(CAMPAIGN, lo=0.3)).to_dict()["criteria"] == cli["criteria"]
+    assert main(["report", *map(str, CAMPAIGN), "--lo", "300", "-o", str(tmp_path / "r"), "--format", "html",
+                 "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)["reports"][0]["assessment"]
+    mine = ad.assess(CAMPAIGN, lo=0.3).to_dict()
+    for key in ("verdict", "score", "candidate", "fit", "points", "findings", "extraction"):
+        assert mine[key] == report[key], key
+
+
+@pytest.mark.parametrize("make", ["fit", "score", "assessment", "envelope"])
+def test_results_report_themselves(make, table_mm):
+    import html5lib
+    import matplotlib
+
+    matplotlib.use("Agg")
+    fit = ad.fit(table_mm)
+    result = {"fit": fit, "score": ad.check(fit), "assessment": ad.assess([table_mm]),
+              "envelope": ad.envelope()}[make]
+    assert len(repr(result)) < 300 and repr(result).startswith("<")
+    text = result.report()
+    assert text.strip() and ("verdict" in text or "Force-length" in text or "bounds" in text)
+    html5lib.HTMLParser(strict=True).parseFragment(result._repr_html_())
+    frame = result.to_frame()
+    assert isinstance(frame, pd.DataFrame) and len(frame) > 0
+    ax = result.plot()
+    assert isinstance(ax, matplotlib.axes.Axes) and ax.has_data()
+
+
+def test_the_report_text_is_what_the_cli_prints(tmp_path, capsys):
+    path = write_tidy_table(tmp_path / "t.csv")
+    assert main(["fit", str(path)]) == 0
+    printed = [line.strip("│┃ ") for line in capsys.readouterr().out.splitlines()]
+    for line in ad.fit(path).report().splitlines():
+        if line and not set(line) <= set("- "):
+            cells = line.split()
+            assert any(all(c in p for c in cells) for p in printed), line
+
+
+def test_a_failed_part_says_so_everywhere():
+    """A Hill fit that cannot be made (two releases for three constants) is a note in report(),
+    to_dict() and to_frame() alike, and the force-length part is kept."""
+    lengths = np.array([105.0, 115.0, 125.0, 135.0, 165.0, 175.0, 185.0, 195.0])   # none within 2 % of Lo
+    frame = pd.DataFrame({"length [mm]": np.r_[lengths, 150.0, 150.0],
+                          "force [N]": np.r_[400 * (-6.25 * (lengths / 150) ** 2 + 12.5 * lengths / 150 - 5.25),
+                                             250.0, 150.0],
+                          "velocity [mm/s]": np.r_[np.zeros(8), 100.0, 200.0]})
+    fit = ad.fit(frame)
+    assert fit.force_velocity is None and fit.force_length is not None
+    note = next(n for n in fit.notes if n.startswith("force-velocity parameters not assessed"))
+    assert note in fit.report() and note in fit.to_dict()["notes"]
+    assert set(fit.to_frame()["law"]) == {"force_length"}
+
+
+def test_import_is_lazy():
+    code = ("import sys, actuator_design as ad; assert 'numpy' not in sys.modules, sorted(sys.modules); "
+            "ad.envelope; assert 'actuator_design.api' in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
