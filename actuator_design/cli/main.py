@@ -7,6 +7,8 @@ anywhere on the command line; it is moved in front so the app callback receives 
 SIGINT (Ctrl-C) and SIGTERM both unwind the run as ``KeyboardInterrupt``, so every ``atomic_path``
 block removes its temporary file and no output is replaced: exit code 130 after SIGINT, 143 after
 SIGTERM, with one line on stderr.
+
+Every float option and argument refuses ``nan`` and ``inf`` as a usage error (exit code 2).
 """
 
 from __future__ import annotations
@@ -71,13 +73,11 @@ def _on_signal(signum, frame) -> None:
     raise KeyboardInterrupt
 
 
-def _interrupted() -> int:
-    """Print the one-line message of an interrupted run; 143 after SIGTERM, 130 otherwise."""
+def _interrupted() -> tuple[int, str]:
+    """The exit code and message of an interrupted run; 143 after SIGTERM, 130 otherwise."""
     if _received and _received[-1] == signal.SIGTERM:
-        typer.echo("error: terminated (SIGTERM); no output was replaced", err=True)
-        return EXIT_TERMINATED
-    typer.echo("error: interrupted; no output was replaced", err=True)
-    return EXIT_INTERRUPTED
+        return EXIT_TERMINATED, "terminated (SIGTERM); no output was replaced"
+    return EXIT_INTERRUPTED, "interrupted; no output was replaced"
 
 
 def _debug_requested(argv: list[str]) -> bool:
@@ -86,6 +86,12 @@ def _debug_requested(argv: list[str]) -> bool:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI and return its exit code.
+
+    The run reads and writes within :func:`actuator_design.outputs.run_scope` (no output replaces a
+    file the run read), prints through :func:`actuator_design.terminal.sanitized_streams` (control
+    characters from input shown escaped) and reports library warnings through
+    :mod:`actuator_design.warnings_bridge`: as ``note:`` lines after success, in the error line after
+    a failure.
 
     Parameters
     ----------
@@ -97,6 +103,10 @@ def main(argv: list[str] | None = None) -> int:
     int
         The process exit code (documented in the README and in ``--help``).
     """
+    from actuator_design.outputs import run_scope
+    from actuator_design.terminal import sanitized_streams
+    from actuator_design.warnings_bridge import captured_warnings, warning_notes
+
     args = list(sys.argv[1:] if argv is None else argv)
     debug = _debug_requested(args)
     if "--debug" in args:
@@ -106,38 +116,69 @@ def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         previous = {signum: signal.signal(signum, _on_signal) for signum in (signal.SIGINT, signal.SIGTERM)}
     try:
-        return _run(args, debug)
+        with sanitized_streams(), run_scope(), captured_warnings() as caught:
+            code, message = _run(args, debug)
+            notes = warning_notes(caught)
+        _report(message, notes)
+        return code
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)
 
 
-def _run(args: list[str], debug: bool) -> int:
-    """Run the app on ``args`` and map what it raises to an exit code (see :func:`main`)."""
+def _report(message: str | None, notes: list[str]) -> None:
+    """Print the error line (with the library warnings that may explain it) or the notes, escaped."""
+    from actuator_design.terminal import escape_controls
+
+    if message is not None:
+        if notes:
+            message += f" (library warning: {'; '.join(notes[:2])})"
+        sys.stderr.write(f"error: {escape_controls(message)}\n")
+        return
+    for note in notes:
+        sys.stderr.write(f"note: {escape_controls(note)}\n")
+
+
+def _command():
+    """The click command of the app, with every option and argument refusing nan and inf."""
+    from actuator_design.cli.common import finite_values
+
+    command = typer.main.get_command(app)
+
+    def visit(cmd) -> None:
+        for param in cmd.params:
+            param.callback = finite_values(param.callback)
+        for sub in getattr(cmd, "commands", {}).values():
+            visit(sub)
+
+    visit(command)
+    return command
+
+
+def _run(args: list[str], debug: bool) -> tuple[int, str | None]:
+    """Run the app on ``args``; the exit code and the error message to print, if any (see :func:`main`)."""
     try:
-        result = app(args=args, prog_name="actuator-design", standalone_mode=False)
+        result = _command().main(args=args, prog_name="actuator-design", standalone_mode=False)
     except ActuatorDesignError as exc:
         if debug:
             raise
-        typer.echo(f"error: {exc.one_line()}", err=True)
-        return exc.exit_code
+        return exc.exit_code, exc.one_line()
     except typer.Exit as exc:
-        return exc.exit_code
+        return exc.exit_code, None
     except SystemExit as exc:
-        return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_USAGE
+        return (int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_USAGE), None
     except (KeyboardInterrupt, typer.Abort):
         return _interrupted()
     except Exception as exc:
         # Usage errors of typer's command-line parser know how to show themselves (exit code 2).
         if callable(getattr(exc, "show", None)) and isinstance(getattr(exc, "exit_code", None), int):
             exc.show()
-            return exc.exit_code
+            return exc.exit_code, None
         if debug:
             raise
-        typer.echo(f"error: internal error ({type(exc).__name__}: {' '.join(str(exc).split())}); "
-                   "rerun with --debug and report it", err=True)
-        return EXIT_INTERNAL
+        return EXIT_INTERNAL, (f"internal error ({type(exc).__name__}: {' '.join(str(exc).split())}); "
+                               "rerun with --debug and report it")
     if _received:  # typer turns KeyboardInterrupt into exit code 130 without a message
         return _interrupted()
     # In non-standalone mode click returns the code of a raised typer.Exit as the result.
-    return result if isinstance(result, int) else 0
+    return (result if isinstance(result, int) else 0), None

@@ -443,7 +443,15 @@ class TidyWriter:
         self._tmp = self._context.__enter__()
         self._writer = None
         self._handle = None
-        activation_unit = metadata.get("activation_unit")
+        try:
+            self._open(metadata.get("activation_unit"))
+        except BaseException:  # an interrupt here must still remove the temporary file
+            self.close(failed=True)
+            raise
+
+    def _open(self, activation_unit) -> None:
+        """Open the temporary file and write the header (CSV) or the schema (parquet)."""
+        metadata, columns = self.metadata, self.columns
         if self.kind == "csv":
             self._handle = open(self._tmp, "w", encoding="utf-8", newline="")
             self._handle.write(csv_generic.METADATA_PREFIX + " " + json.dumps(metadata, allow_nan=False,
