@@ -32,8 +32,13 @@ def file_sha256(path) -> str:
     Raises
     ------
     OSError
-        The file cannot be found or read (callers word the message).
+        The file cannot be read (callers word the message).
+    InputFileError
+        Missing, or not a regular file (:func:`actuator_design.inputs.checked_input`).
     """
+    from actuator_design.inputs import checked_input
+
+    checked_input(path, "input")  # a FIFO or device would never end; InputFileError for those
     resolved = os.path.realpath(path)
     st = os.stat(resolved)
     return _sha256_of_version(resolved, st.st_size, st.st_mtime_ns, st.st_ino)

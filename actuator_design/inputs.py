@@ -40,6 +40,7 @@ SIZE_LIMITS: dict[str, int | None] = {
     "samples": 32 * MIB,
     "fit": 32 * MIB,
     "rig": None,
+    "input": None,
 }
 
 #: Deepest nesting of tables/arrays (TOML) or objects/arrays (JSON) accepted in an input document.

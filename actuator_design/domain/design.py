@@ -34,7 +34,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal, Mapping
 
@@ -44,6 +43,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from pydantic_core import PydanticCustomError
 
 from actuator_design.errors import InputFileError, ValidationError
+from actuator_design.inputs import load_toml, read_input_bytes
 from actuator_design.models.damping import orifice_damper_coefficient
 
 #: Braid angle [deg] at which an ideal McKibben muscle exerts no force (3 cos^2 = 1).
@@ -459,22 +459,14 @@ def read_toml_file(path: Path, kind: str) -> dict:
     Raises
     ------
     InputFileError
-        Missing, a directory, unreadable, not UTF-8, or not valid TOML.
+        Missing, not a regular file, too large, unreadable, not UTF-8, not valid TOML or nested too
+        deeply (:mod:`actuator_design.inputs`).
     """
     try:
-        text = path.read_bytes().decode("utf-8-sig")
-    except FileNotFoundError:
-        raise InputFileError("file not found; check the path", source=path) from None
-    except IsADirectoryError:
-        raise InputFileError(f"is a directory; give a {kind} TOML file", source=path) from None
-    except OSError as exc:
-        raise InputFileError(f"cannot read the file ({exc.strerror})", source=path) from None
+        text = read_input_bytes(path, kind).decode("utf-8-sig")
     except UnicodeDecodeError:
         raise InputFileError(f"is not UTF-8 text; a {kind} file is TOML", source=path) from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(f"is not valid TOML ({exc})", source=path) from None
+    return load_toml(text, path)
 
 
 # -- writing --------------------------------------------------------------------------------------

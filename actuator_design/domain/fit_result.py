@@ -25,12 +25,12 @@ scale is undefined.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from actuator_design.errors import InputFileError
+from actuator_design.inputs import load_json, read_input_bytes
 
 SCHEMA_VERSION = 1
 MM = 1e3  # mm per m
@@ -536,13 +536,8 @@ def load_fit_json(path) -> FitReport:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputFileError(f"cannot read fit file ({exc.strerror})", source=path) from None
+        text = read_input_bytes(path, "fit").decode("utf-8")
     except UnicodeDecodeError:
         raise InputFileError("fit file is not UTF-8 text", source=path) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputFileError(f"fit file is not valid JSON ({exc.msg} at line {exc.lineno})", source=path) from None
+    data = load_json(text, path)
     return FitReport.from_dict(data, source=path)

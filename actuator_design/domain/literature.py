@@ -19,6 +19,7 @@ from types import MappingProxyType
 from typing import Iterable, Mapping
 
 from actuator_design.errors import InputFileError, ValidationError
+from actuator_design.inputs import read_input_bytes
 from actuator_design.resources import data_file
 
 FORCE_LENGTH_PARAMETERS = ("k1", "k2", "k3")
@@ -360,14 +361,7 @@ def load_user_literature(path: os.PathLike | str) -> list[LiteratureRow]:
         names the file, the line and row id, and the problem.
     """
     source = str(path)
-    try:
-        raw = open(path, "rb").read()
-    except IsADirectoryError:
-        raise InputFileError("is a directory; give a CSV file", source=source) from None
-    except FileNotFoundError:
-        raise InputFileError("file not found; check the path", source=source) from None
-    except PermissionError:
-        raise InputFileError("permission denied; make the file readable", source=source) from None
+    raw = read_input_bytes(path, "literature")
     if not raw.strip():
         raise InputFileError("file is empty; give a CSV with a header and rows", source=source)
     if b"\x00" in raw:

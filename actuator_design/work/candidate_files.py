@@ -55,10 +55,8 @@ Several files can form one candidate: ``fl.csv+fv.csv`` (see :func:`load_candida
 from __future__ import annotations
 
 import csv
-import json
 import math
 import re
-import tomllib
 from pathlib import Path
 from typing import Mapping
 
@@ -69,6 +67,7 @@ from actuator_design.domain.candidate import (
     SampledCurve,
 )
 from actuator_design.errors import InputFileError, ValidationError
+from actuator_design.inputs import load_json, load_toml, read_input_bytes
 
 SCALE_KEYS = ("lo_mm", "f0_n", "v0_mm_s")
 _SCALE_ALIASES = {"lo_mm": "lo_mm", "l0_mm": "lo_mm", "f0_n": "f0_n", "flo_n": "f0_n",
@@ -98,15 +97,10 @@ def _number(value, key: str, source) -> float:
     return number
 
 
-def _read_text(path: Path) -> str:
+def _read_text(path: Path, kind: str = "candidate") -> str:
+    """The text of a candidate (or samples) file, through the input gate (:mod:`actuator_design.inputs`)."""
     try:
-        return path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputFileError("candidate file not found; check the path", source=path) from None
-    except IsADirectoryError:
-        raise InputFileError("is a directory, not a candidate file", source=path) from None
-    except OSError as exc:
-        raise InputFileError(f"cannot read candidate file ({exc.strerror})", source=path) from None
+        return read_input_bytes(path, kind).decode("utf-8-sig")
     except UnicodeDecodeError:
         raise InputFileError("candidate file is not UTF-8 text (binary?); give a .toml, .json or .csv",
                              source=path) from None
@@ -194,7 +188,7 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
         not strictly increasing, non-positive lengths, dimensional columns without their scale.
     """
     path = Path(path)
-    text = _read_text(path)
+    text = _read_text(path, "samples")
     lines = text.splitlines()
     comments = [ln for ln in lines if ln.lstrip().startswith("#")]
     body = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]
@@ -442,17 +436,9 @@ def load_candidate(path, scales: Mapping[str, float] | None = None) -> Candidate
         part = {curve.kind: curve}
         return Candidate(name=path.stem, sources=(str(path),), scales=dict(curve.scales), **part)
     if suffix == ".toml":
-        text = _read_text(path)
-        try:
-            doc = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise InputFileError(f"not valid TOML ({' '.join(str(exc).split())})", source=path) from None
+        doc = load_toml(_read_text(path), path)
     elif suffix == ".json":
-        text = _read_text(path)
-        try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputFileError(f"not valid JSON ({exc.msg} at line {exc.lineno})", source=path) from None
+        doc = load_json(_read_text(path), path)
     else:
         raise InputFileError(f"unknown candidate file type {suffix or '(none)'!r}; use .toml or .json "
                              "(parameters, fit result) or .csv (samples)", source=path)

@@ -36,7 +36,6 @@ is still scored, so actuators of any curve shape are compared by the same rule.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
@@ -60,6 +59,7 @@ from actuator_design.domain.fit_result import FitReport
 from actuator_design.domain.score import Score
 from actuator_design.digest import file_sha256
 from actuator_design.errors import FitError, InputFileError, UsageError
+from actuator_design.inputs import load_json, read_input_bytes
 
 SAMPLE_COLUMNS = {"l", "f", "v", "l/lo", "f/flo", "v/vlo"}
 _SCALE_COMMENT = re.compile(r"^\s*#\s*(lo_mm|f0_n|v0_mm_s)\s*[=:]", re.M)
@@ -136,8 +136,8 @@ def classify(path: Path) -> str:
         return "candidate"
     if suffix == ".json":
         try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+            doc = load_json(read_input_bytes(path, "fit").decode("utf-8"), path)
+        except (OSError, ValueError):  # the candidate reader words the error
             return "candidate"
         return "fit" if isinstance(doc, dict) and doc.get("kind") == "fit" else "candidate"
     if suffix in (".csv", ".tsv", ".txt"):
@@ -356,7 +356,7 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
             if fit is not None:
                 raise UsageError("more than one fit result given; pass one fit JSON per report", source=path)
             fit = load_fit_json(path)
-            doc = json.loads(path.read_text(encoding="utf-8"))
+            doc = load_json(read_input_bytes(path, "fit").decode("utf-8"), path)
             candidates.append(candidate_from_mapping(doc, source=path, name=path.stem, base=path.parent))
             records[path] = InputFile(str(path), name, "fit", sha, size, reader="fit_json",
                                       metadata={"fitted data": doc.get("source") or "—"})

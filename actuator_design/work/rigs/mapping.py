@@ -31,7 +31,6 @@ from __future__ import annotations
 import json
 import math
 import re
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Literal, Mapping
@@ -149,17 +148,13 @@ def load_profile(path) -> RigProfile:
     from actuator_design.errors import InputFileError
 
     path = Path(path)
+    from actuator_design.inputs import load_toml, read_input_bytes
+
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputFileError("profile not found; check the path", source=path) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputFileError(f"profile cannot be read ({type(exc).__name__}); save it as UTF-8 text",
-                             source=path) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(f"profile is not valid TOML ({exc}); fix the syntax", source=path) from None
+        text = read_input_bytes(path, "profile").decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputFileError("profile is not UTF-8 text; save it as UTF-8", source=path) from None
+    data = load_toml(text, path)
     profile = profile_from_dict(data, source=path)
     _check_profile_units(profile, source=path)
     return profile

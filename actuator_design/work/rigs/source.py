@@ -23,6 +23,7 @@ import numpy as np
 
 from actuator_design.digest import file_sha256
 from actuator_design.errors import InputFileError
+from actuator_design.inputs import checked_input
 
 HEAD_BYTES = 256 * 1024
 _BLOCK = 4 * 1024 * 1024
@@ -119,13 +120,10 @@ def probe_file(path) -> FileProbe:
     Raises
     ------
     InputFileError
-        The file is missing, a directory, unreadable or empty.
+        The file is missing, not a regular file (a directory, FIFO, device; see
+        :func:`actuator_design.inputs.checked_input`), unreadable or empty.
     """
-    path = Path(path)
-    if not path.exists():
-        raise InputFileError("file not found; check the path", source=path)
-    if path.is_dir():
-        raise InputFileError("is a directory, not a rig file; give a file", source=path)
+    path = checked_input(path, "rig")
     utf8 = codecs.getincrementaldecoder("utf-8")()
     decodable = {"utf-8": True, "cp1252": True}
     has_nul = False
