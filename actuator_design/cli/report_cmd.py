@@ -31,20 +31,26 @@ def _command_line(name: str, args: list[str]) -> str:
     return shlex.join(["actuator-design", name, *args])
 
 
-def _run(inputs: list[Path], out_base: Path, *, formats: str, title: Optional[str], envelope: str,
-         rows: Optional[List[str]], bounds: str, literature, force: bool, command: str,
-         lo_m: Optional[float] = None, f0_n: Optional[float] = None, v_lo_m_s: Optional[float] = None,
-         name: Optional[str] = None, display_names: dict | None = None, label: str = "report") -> dict:
+def _run(inputs: list[Path], out_base: Path, *, formats: str, force: bool, **job) -> dict:
     """Check the destinations, assess, render in memory, then write every file at once."""
+    from actuator_design.report.render import check_report_paths, output_paths, parse_formats, write_report
+
+    paths = output_paths(out_base, parse_formats(formats))
+    check_report_paths(paths, inputs=inputs, force=force)
+    documents, summary = _render(inputs, formats=formats, **job)
+    return summary | {"files": [str(p) for p in write_report(documents, paths)]}
+
+
+def _render(inputs: list[Path], *, formats: str, title: Optional[str], envelope: str,
+            rows: Optional[List[str]], bounds: str, literature, command: str,
+            lo_m: Optional[float] = None, f0_n: Optional[float] = None, v_lo_m_s: Optional[float] = None,
+            name: Optional[str] = None, display_names: dict | None = None, label: str = "report"):
+    """Assess and render in memory: ``({format: bytes}, summary)``; nothing is written."""
     from actuator_design.cli.common import split_list
-    from actuator_design.report.render import (
-        check_report_paths, output_paths, parse_formats, render_report, report_meta, write_report,
-    )
+    from actuator_design.report.render import parse_formats, render_report, report_meta
     from actuator_design.work.pipeline import PipelineOptions, assess
 
     wanted = parse_formats(formats)
-    paths = output_paths(out_base, wanted)
-    check_report_paths(paths, inputs=inputs, force=force)
     meta = report_meta(command)
     options = PipelineOptions(envelope=envelope, rows=tuple(split_list(rows)) if rows else None,
                               literature=tuple(literature or ()),
@@ -52,15 +58,22 @@ def _run(inputs: list[Path], out_base: Path, *, formats: str, title: Optional[st
                               lo_m=lo_m, f0_n=f0_n, v_lo_m_s=v_lo_m_s, name=name, title=title, display_names=display_names or {})
     assessment = assess(inputs, options)
     documents = render_report(assessment, meta, wanted)
-    written = write_report(documents, paths)
-    return {"name": label, "files": [str(p) for p in written], "verdict": assessment.verdict,
-            "score": assessment.score.score, "candidate": assessment.candidate.name,
-            "findings": [f.to_dict() for f in assessment.findings]}
+    return documents, {"name": label, "verdict": assessment.verdict, "score": assessment.score.score,
+                       "candidate": assessment.candidate.name,
+                       "findings": [f.to_dict() for f in assessment.findings]}
 
 
 def _call(job):
-    """Run one prepared report job (a module-level function, so worker processes can receive it)."""
-    return job()
+    """Render one prepared report job in a worker process: ``(documents, summary, warning notes)``.
+
+    A module-level function, so worker processes can receive it. Workers only render; the parent
+    writes, so a worker can never replace a file after the parent was interrupted.
+    """
+    from actuator_design.warnings_bridge import captured_warnings, warning_notes
+
+    with captured_warnings() as caught:
+        documents, summary = job()
+    return documents, summary, warning_notes(caught)
 
 
 def _print(results: list[dict], as_json: bool) -> None:
@@ -133,8 +146,9 @@ def command(
         args += ["--title", title]
     base = output
     if base is None:
-        DEFAULT_DIR.mkdir(exist_ok=True)
-        base = DEFAULT_DIR / inputs[0].stem
+        from actuator_design.outputs import ensure_output_dir
+
+        base = ensure_output_dir(DEFAULT_DIR) / inputs[0].stem
     result = _run(list(inputs), base, formats=formats, title=title, envelope=envelope, rows=rows,
                   bounds=bounds, literature=literature, force=force, command=_command_line("report", args),
                   lo_m=None if lo is None else lo / 1e3, f0_n=f0, v_lo_m_s=None if v_lo is None else v_lo / 1e3)
@@ -155,24 +169,25 @@ def demo(
     damper (see data/README.md). One report per variant is written into DIR (default reports/),
     replacing the previous demo reports. Exit codes as for `report`.
     """
-    from actuator_design.work.demo import demo_campaigns
-
-    import os
-    from concurrent.futures import ProcessPoolExecutor
     from functools import partial
 
-    output.mkdir(parents=True, exist_ok=True)
+    from actuator_design.outputs import ensure_output_dir
+    from actuator_design.report.render import check_report_paths, output_paths, parse_formats, write_report
+    from actuator_design.work.demo import demo_campaigns
+    from actuator_design.work.workers import render_in_workers
+
+    ensure_output_dir(output)
     args = ["-o", str(output), "--format", formats]
-    jobs = [partial(_run, list(c.paths), output / c.name, formats=formats, title=c.title, envelope="klute2002",
-                    rows=None, bounds="none", literature=None, force=True, command=_command_line("demo", args),
+    campaigns = demo_campaigns()
+    paths = [output_paths(output / c.name, parse_formats(formats)) for c in campaigns]
+    for c, destinations in zip(campaigns, paths):
+        check_report_paths(destinations, inputs=c.paths, force=True)
+    jobs = [partial(_render, list(c.paths), formats=formats, title=c.title, envelope="klute2002",
+                    rows=None, bounds="none", literature=None, command=_command_line("demo", args),
                     lo_m=c.lo_m, name=c.label, display_names=c.display_names, label=c.name)
-            for c in demo_campaigns()]
-    workers = min(len(jobs), os.cpu_count() or 1)
-    if workers > 1:
-        # The variants are independent: render them side by side, one process per core.
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(_call, jobs))
-    else:
-        results = [job() for job in jobs]
+            for c in campaigns]
+    rendered = render_in_workers(_call, jobs)
+    results = [summary | {"files": [str(p) for p in write_report(documents, destinations)]}
+               for (documents, summary), destinations in zip(rendered, paths)]
     _print(results, as_json)
     _exit(results, strict)
