@@ -37,6 +37,7 @@ def command(
     Trials come from the trial column, the Aurora protocol array or the stim channel; --window overrides.
     Each point keeps its file, trial, protocol, window and diagnostics (noise, drift, passive force).
     """
+    from actuator_design.csvcells import frame_to_csv
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.extract import ExtractSettings, points_frame, points_from_rigs
 
@@ -48,7 +49,7 @@ def command(
     points = points_from_rigs(paths, protocol=protocol, window=window or None, format=format,
                               mapping=items or None, profile=rig_profile, settings=settings)
     if output is not None:
-        write_text_atomic(output, points_frame(points).to_csv(index=False, lineterminator="\n"))
+        write_text_atomic(output, frame_to_csv(points_frame(points)))
     if json_out:
         emit_json({"sources": [str(p) for p in paths], "protocol": protocol,
                    "points": [p.to_dict() for p in points]})

@@ -28,6 +28,7 @@ channel (the workloopR sample files all do); that row is not a sample and is dro
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Iterator
 
@@ -104,6 +105,10 @@ def _parse_calibration(lines: list[str], start: int, stop: int, source) -> dict[
                 raise InputFileError(f"calibration value '{cell[:30]}' for channel {name} is not a number; "
                                      "correct the calibration block", source=source,
                                      where=f"line {lines_of[key]}") from None
+            if entry[key] is not None and not math.isfinite(entry[key]):
+                raise InputFileError(f"calibration value '{cell[:30]}' for channel {name} is not finite; "
+                                     "correct the calibration block", source=source,
+                                     where=f"line {lines_of[key]}")
         calibration[name] = entry
     return calibration
 

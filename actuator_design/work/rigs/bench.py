@@ -19,6 +19,7 @@ from typing import Iterator, Sequence
 import numpy as np
 
 from actuator_design.errors import OutputError, UsageError, ValidationError
+from actuator_design.csvcells import csv_cell, json_for_csv
 from actuator_design.outputs import atomic_path, check_output_path
 from actuator_design.work.rigs import csv_generic, detect, mapping as mapping_mod, parquet, tidy
 from actuator_design.work.rigs.source import RigSource, probe_file
@@ -454,9 +455,9 @@ class TidyWriter:
         metadata, columns = self.metadata, self.columns
         if self.kind == "csv":
             self._handle = open(self._tmp, "w", encoding="utf-8", newline="")
-            self._handle.write(csv_generic.METADATA_PREFIX + " " + json.dumps(metadata, allow_nan=False,
-                                                                              default=str) + "\n")
-            self._handle.write(",".join(tidy.header_label(c, activation_unit) for c in columns) + "\n")
+            self._handle.write(csv_generic.METADATA_PREFIX + " " + json_for_csv(json.dumps(
+                metadata, allow_nan=False, default=str)) + "\n")
+            self._handle.write(",".join(csv_cell(tidy.header_label(c, activation_unit)) for c in columns) + "\n")
         else:
             import pyarrow as pa
             import pyarrow.parquet as pq

@@ -10,6 +10,7 @@ decimal and thousands separators the numbers use. :func:`split_label` takes ``le
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import re
 import warnings
@@ -20,6 +21,8 @@ import numpy as np
 
 from actuator_design.errors import InputFileError
 from actuator_design.work.rigs.source import Channel, RawChunk, line_locator
+
+_LINE_END = re.compile(rb"\r\n|\r|\n")
 
 DELIMITERS = (",", ";", "\t", "|")
 _NAN_WORDS = {"nan", "na", "n/a", "inf", "+inf", "-inf", "infinity", "-infinity"}
@@ -363,6 +366,22 @@ def numeric_column(values, *, name: str, source, locate, decimal: str = ".",
     return converted.to_numpy(dtype=np.float64, na_value=np.nan)
 
 
+def line_offset(handle, lines: int, block: int = 1 << 20) -> int:
+    """Byte offset in the binary ``handle`` after its first ``lines`` physical lines (ending in
+    ``\n``, ``\r\n`` or ``\r``, as this module counts lines), whatever quotes they hold."""
+    handle.seek(0)
+    offset, seen = 0, 0
+    while seen < lines and (data := handle.read(block)):
+        while data.endswith(b"\r") and (extra := handle.read(1)):  # keep a \r\n in one block
+            data += extra
+        for match in _LINE_END.finditer(data):
+            seen += 1
+            if seen == lines:
+                return offset + match.end()
+        offset += len(data)
+    return offset
+
+
 def read_delimited_chunks(path, *, encoding: str, layout: TableLayout, channels: Sequence[Channel],
                           names: Sequence[str], chunksize: int, first_data_line: int,
                           source) -> Iterator[RawChunk]:
@@ -397,11 +416,16 @@ def read_delimited_chunks(path, *, encoding: str, layout: TableLayout, channels:
     by_name = {c.name: c for c in channels}
     wanted = [by_name[n] for n in names]
     col_names = [f"c{k}" for k in range(len(channels))]
+    stack = contextlib.ExitStack()
     try:
         # All columns are parsed (no usecols) so that a row with more cells than the header is an error.
+        # The lines before the data are skipped by byte offset, so that a quote in a comment or a
+        # protocol field above the data (which pandas' skiprows would honour) cannot swallow them.
+        handle = stack.enter_context(open(path, "rb"))
+        handle.seek(line_offset(handle, first_data_line - 1))
         reader = pd.read_csv(
-            path, sep=layout.delimiter, decimal=layout.decimal, thousands=layout.thousands,
-            header=None, names=col_names, skiprows=first_data_line - 1,
+            handle, sep=layout.delimiter, decimal=layout.decimal, thousands=layout.thousands,
+            header=None, names=col_names,
             skip_blank_lines=False, index_col=False, encoding=encoding, chunksize=chunksize,
             quotechar='"', engine="c", dtype=None, na_values=[""],
             keep_default_na=True, encoding_errors="strict",
@@ -438,9 +462,11 @@ def read_delimited_chunks(path, *, encoding: str, layout: TableLayout, channels:
         match = re.search(r"line (\d+), saw (\d+)", message)
         where = None
         if match:
-            where = f"line {int(match.group(1))}"
+            where = f"line {int(match.group(1)) + first_data_line - 1}"  # pandas counts from the data
             message = (f"row has {match.group(2)} cells but the header has {len(channels)}; remove the "
                        "extra cells or fix the header")
         else:
             message = f"cannot parse the table ({message}); check the delimiter and the format"
         raise InputFileError(message, source=source, where=where) from None
+    finally:
+        stack.close()
