@@ -75,3 +75,8 @@ class UsageError(ActuatorDesignError):
     """The command line asks for something contradictory or unknown (exit code 2)."""
 
     exit_code = EXIT_USAGE
+
+
+class ParameterError(UsageError, ValueError):
+    """A setting given to the library is out of its range (a tolerance that is negative, a coverage
+    above 1, an empty range); on the command line it is an option's value, so exit code 2."""

@@ -155,6 +155,16 @@ def _command():
     return command
 
 
+def _usage_error(exc) -> tuple[int, str | None]:
+    """A command-line parser error as one line naming the command's help; help text is shown as is."""
+    message = exc.format_message() if callable(getattr(exc, "format_message", None)) else str(exc)
+    if "\n" in message.strip() or not message.strip():
+        exc.show()
+        return exc.exit_code, None
+    path = getattr(getattr(exc, "ctx", None), "command_path", None) or "actuator-design"
+    return exc.exit_code, f"{' '.join(message.split()).rstrip('.')}; see '{path} --help'"
+
+
 def _run(args: list[str], debug: bool) -> tuple[int, str | None]:
     """Run the app on ``args``; the exit code and the error message to print, if any (see :func:`main`)."""
     try:
@@ -170,10 +180,10 @@ def _run(args: list[str], debug: bool) -> tuple[int, str | None]:
     except (KeyboardInterrupt, typer.Abort):
         return _interrupted()
     except Exception as exc:
-        # Usage errors of typer's command-line parser know how to show themselves (exit code 2).
+        # Usage errors of typer's command-line parser (exit code 2): one line, or the help text when
+        # a command was given no arguments at all.
         if callable(getattr(exc, "show", None)) and isinstance(getattr(exc, "exit_code", None), int):
-            exc.show()
-            return exc.exit_code, None
+            return _usage_error(exc)
         if debug:
             raise
         return EXIT_INTERNAL, (f"internal error ({type(exc).__name__}: {' '.join(str(exc).split())}); "

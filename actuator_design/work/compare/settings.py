@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
-from actuator_design.errors import ValidationError
+from actuator_design.errors import ParameterError
 
 PRECISIONS = ("printed", "exact")
 
@@ -44,17 +45,17 @@ class CompareSettings:
 
     def __post_init__(self):
         if self.precision not in PRECISIONS:
-            raise ValidationError(f"precision {self.precision!r} is unknown; use 'printed' or 'exact'")
-        if not self.tolerance >= 0:
-            raise ValidationError(f"tolerance {self.tolerance} must be >= 0 (in FLo)")
+            raise ParameterError(f"precision {self.precision!r} is unknown; use 'printed' or 'exact'")
+        if not math.isfinite(self.tolerance) or not self.tolerance >= 0:
+            raise ParameterError(f"tolerance {self.tolerance} must be >= 0 (in FLo)")
         if not 0 <= self.min_coverage <= 1:
-            raise ValidationError(f"minimum coverage {self.min_coverage} must lie in [0, 1]")
+            raise ParameterError(f"minimum coverage {self.min_coverage} must lie in [0, 1]")
         if not self.peak_margin >= 0:
-            raise ValidationError(f"peak margin {self.peak_margin} must be >= 0 (in L/Lo)")
+            raise ParameterError(f"peak margin {self.peak_margin} must be >= 0 (in L/Lo)")
         if self.eccentric_range is not None:
             lo, hi = (float(v) for v in self.eccentric_range)
-            if not lo < hi:
-                raise ValidationError(f"eccentric range {lo}–{hi} is empty; give min < max")
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise ParameterError(f"eccentric range {lo}–{hi} is empty; give min < max")
             object.__setattr__(self, "eccentric_range", (lo, hi))
 
     def eccentric_bounds(self, envelope) -> tuple[float, float]:
