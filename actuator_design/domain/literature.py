@@ -13,6 +13,7 @@ import io
 import math
 import os
 import tomllib
+from collections import Counter
 from dataclasses import dataclass, field
 from functools import lru_cache
 from types import MappingProxyType
@@ -141,8 +142,8 @@ class LiteratureDatabase:
     captions: Mapping[int, str] = field(default_factory=dict)
 
     def __post_init__(self):
-        ids = [r.id for r in self.rows]
-        dup = sorted({i for i in ids if ids.count(i) > 1})
+        counts = Counter(r.id for r in self.rows)  # O(n): a user file may hold thousands of rows
+        dup = sorted(i for i, n in counts.items() if n > 1)
         if dup:
             raise ValidationError(f"duplicate literature row id {dup[0]!r}; give every row a unique id")
 

@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 import re
 from pathlib import Path
 from typing import Mapping
@@ -107,6 +108,21 @@ def _read_text(path: Path, kind: str = "candidate") -> str:
 
 
 # -- samples ------------------------------------------------------------------------------------
+
+def _cells(line: str, delimiter: str, path, lineno: int) -> list[str]:
+    """The cells of one samples line.
+
+    Raises
+    ------
+    InputFileError
+        The line cannot be split (a cell longer than the csv module's limit, a stray quote).
+    """
+    try:
+        return next(csv.reader([line], delimiter=delimiter), [])
+    except csv.Error as exc:
+        raise InputFileError(f"line cannot be split into cells ({exc}); write one number per cell",
+                             source=path, where=f"line {lineno}") from None
+
 
 def _parse_column(header: str, source) -> tuple[str, str | None]:
     """``(quantity, unit or None)`` of a column name; None unit means normalized."""
@@ -197,7 +213,7 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
                              source=path)
     header_line = body[0][1]
     delimiter = max((",", ";", "\t"), key=header_line.count)
-    header = next(csv.reader([header_line], delimiter=delimiter))
+    header = _cells(header_line, delimiter, path, body[0][0])
     columns = [_parse_column(h, path) for h in header]
     quantities = [q for q, _ in columns]
     for q in set(quantities):
@@ -212,7 +228,7 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
     kind = FORCE_LENGTH if xq == "l" else FORCE_VELOCITY
     values = {q: [] for q in quantities}
     for lineno, line in body[1:]:
-        cells = next(csv.reader([line], delimiter=delimiter))
+        cells = _cells(line, delimiter, path, lineno)
         if len(cells) != len(header):
             raise InputFileError(f"{len(cells)} values where the header has {len(header)}", source=path,
                                  where=f"line {lineno}")
@@ -254,16 +270,25 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
 def _samples_path(value, part: str, source, base: Path) -> Path:
     """The CSV a part's ``samples`` key points at, relative to the candidate file's folder.
 
+    A candidate file may be shared; the path it names must therefore stay inside its own folder and
+    name a samples table (``.csv``, ``.tsv``, ``.txt``), so that a candidate cannot make the tool read
+    (and quote in an error) an arbitrary file such as ``/etc/passwd``.
+
     Raises
     ------
     ValidationError
-        The value is not a file name, or no such file exists; the message names the candidate file.
+        The value is not a relative file name inside the folder, not a samples table, or no such file
+        exists; the message names the candidate file.
     """
     where = f"{part}.samples"
     if not isinstance(value, str) or not value.strip() or "\x00" in value:
         raise ValidationError(f"samples = {value!r} is not a file name; give the CSV's path relative to "
                               "this file, like samples = \"fl.csv\"", source=source, where=where)
     path = base / value
+    inside = Path(os.path.normpath(os.path.abspath(path))).is_relative_to(os.path.abspath(base))
+    if Path(value).is_absolute() or not inside or path.suffix.lower() not in (".csv", ".tsv", ".txt"):
+        raise ValidationError(f"samples = {value!r} must name a .csv file in this file's folder (a relative "
+                              "path, without '..' leading out of it)", source=source, where=where)
     if not path.is_file():
         raise ValidationError(f"samples file {value!r} not found in '{base}'; check the path (relative to "
                               "this file)", source=source, where=where)

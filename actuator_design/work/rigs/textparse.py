@@ -20,7 +20,7 @@ from typing import Iterator, Sequence
 import numpy as np
 
 from actuator_design.errors import InputFileError
-from actuator_design.work.rigs.source import Channel, RawChunk, line_locator
+from actuator_design.work.rigs.source import HEAD_BYTES, Channel, RawChunk, line_locator
 
 _LINE_END = re.compile(rb"\r\n|\r|\n")
 
@@ -76,7 +76,13 @@ def split_label(label: str) -> tuple[str, str | None]:
 
 
 def split_rows(lines: Sequence[str], delimiter: str) -> list[list[str]]:
-    """Split text lines into fields with the csv module (double quotes honoured)."""
+    """Split text lines into fields with the csv module (double quotes honoured).
+
+    The lines come from the file's head (:data:`.source.HEAD_BYTES`), so no field is longer than the
+    head; the csv module's field limit (128 KiB by default) is raised to that once.
+    """
+    if csv.field_size_limit() < HEAD_BYTES:
+        csv.field_size_limit(HEAD_BYTES)
     return [next(csv.reader([line], delimiter=delimiter), []) for line in lines]
 
 
@@ -210,6 +216,11 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
         data_rows.append(i)
     if not data_rows:
         last = nonblank[-1]
+        if not complete and len(nonblank) < 2:
+            raise InputFileError(f"no complete data row within the first {HEAD_BYTES // 1024} KiB (the "
+                                 f"header on {line_of(last)} has {len(rows[last])} cells); a rig table "
+                                 "needs a shorter header: keep the channels you recorded", source=source,
+                                 where=line_of(last))
         if complete or len(nonblank) < 2:
             raise InputFileError(f"header on {line_of(last)} has no data rows after it; export the "
                                  "recording again with its data", source=source, where=line_of(last))

@@ -102,19 +102,31 @@ def check_values(column: str, values: np.ndarray, *, source, locate, channel: st
                               where=f"{locate(i)}, column {name}")
 
 
+#: Largest trial id magnitude: float64 holds every whole number up to 2**53.
+MAX_TRIAL_ID = 2 ** 53
+
+
 def check_trial_ids(values: np.ndarray, *, source, locate) -> np.ndarray:
-    """Trial ids as int64; refuse non-integer ids.
+    """Trial ids as int64; refuse non-integer ids and ids beyond 2**53 in magnitude.
+
+    Trial ids arrive as float64, which holds every whole number only up to 2**53; larger ids could
+    not be told apart (and beyond int64 they would all become one id, merging every trial).
 
     Raises
     ------
     ValidationError
-        A trial id is not a whole number.
+        A trial id is not a whole number, or too large.
     """
     bad = values != np.round(values)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise ValidationError(f"trial id {values[i]} is not a whole number; number the trials 1, 2, 3, ...",
                               source=source, where=f"{locate(i)}, column 'trial'")
+    huge = np.abs(values) > MAX_TRIAL_ID
+    if huge.any():
+        i = int(np.flatnonzero(huge)[0])
+        raise ValidationError(f"trial id {values[i]:.17g} is larger than {MAX_TRIAL_ID} (2**53); number the "
+                              "trials 1, 2, 3, ...", source=source, where=f"{locate(i)}, column 'trial'")
     return values.astype(np.int64)
 
 
