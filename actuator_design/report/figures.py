@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import io
 import re
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +49,7 @@ RC = {
     "axes.spines.top": False,
     "axes.spines.right": False,
     "path.simplify": False,
+    "text.parse_math": False,  # labels from input ("$x_{1"), never mathtext
 }
 
 CANDIDATE = "#d95f02"
@@ -91,7 +93,11 @@ _METADATA = re.compile(rb"<metadata>.*?</metadata>\s*", re.S)
 def _render(fig) -> bytes:
     """The figure as SVG bytes, without matplotlib's RDF metadata block (no date, nothing to parse)."""
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="svg", metadata={"Date": None})
+    with warnings.catch_warnings():
+        # The SVG keeps text as text (svg.fonttype none): a browser draws any glyph with its own
+        # fonts, and the PDF replaces and reports the ones its font lacks (report/pdf.py).
+        warnings.filterwarnings("ignore", message=r"Glyph \d+ .*missing from font", category=UserWarning)
+        fig.savefig(buffer, format="svg", metadata={"Date": None})
     return _METADATA.sub(b"", buffer.getvalue(), count=1)
 
 

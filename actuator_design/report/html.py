@@ -8,6 +8,7 @@ prefixed with the figure id so several figures can share one document.
 
 from __future__ import annotations
 
+import hashlib
 import re
 from functools import lru_cache
 from importlib import resources
@@ -15,6 +16,7 @@ from importlib import resources
 from markupsafe import Markup, escape
 
 from actuator_design.report.content import ReportContent
+from actuator_design.terminal import escape_controls
 
 _PROLOG = re.compile(rb"^.*?(?=<svg\b)", re.S)
 _METADATA = re.compile(r"<metadata>.*?</metadata>\s*", re.S)
@@ -73,7 +75,23 @@ def _environment():
         autoescape=True, undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
         keep_trailing_newline=True)
     env.filters["status_class"] = lambda s: {"pass": "pass", "fail": "fail"}.get(str(s), "na")
+    env.filters["html_id"] = html_id
     return env
+
+
+_ID_UNSAFE = re.compile(r"[^A-Za-z0-9_-]")
+
+
+def html_id(text) -> str:
+    """An ``id`` (or fragment) for ``text`` in the safe alphabet ``A-Z a-z 0-9 _ -``, starting with a
+    letter: ``"ref-javascript:x"`` becomes ``"ref-javascript-x-5b1f0c"``. Text outside the alphabet
+    is replaced, with a short digest of the original appended so that distinct texts stay distinct."""
+    text = str(text)
+    safe = _ID_UNSAFE.sub("-", text)
+    if safe != text or not safe[:1].isalpha():
+        digest = hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest()[:6]
+        safe = ("x-" if not safe[:1].isalpha() else "") + safe + "-" + digest
+    return safe
 
 
 def render_html(content: ReportContent) -> bytes:
@@ -87,9 +105,11 @@ def render_html(content: ReportContent) -> bytes:
     -------
     bytes
     """
-    svgs = {f.id: inline_svg(f.svg, f.id, f.alt, f.title) for f in content.figures}
+    svgs = {f.id: inline_svg(f.svg, html_id(f.id), f.alt, f.title) for f in content.figures}
     html = _environment().get_template("report.html.j2").render(c=content, svgs=svgs)
-    return html.encode("utf-8")
+    # Control characters and the bytes of non-UTF-8 file names (lone surrogates) from input, shown
+    # escaped as on the terminal: HTML forbids the former and UTF-8 cannot hold the latter.
+    return escape_controls(html, keep_lines=True).encode("utf-8")
 
 
-__all__ = ["render_html", "inline_svg"]
+__all__ = ["html_id", "render_html", "inline_svg"]

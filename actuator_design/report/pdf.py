@@ -3,16 +3,23 @@
 Figures are the same SVGs as in the HTML, embedded as vector graphics by fpdf2's SVG support; tables
 are fpdf2 tables; the text font is DejaVu Sans as shipped inside matplotlib (Unicode: ≤, ², ·, –).
 Given the same content and date the bytes are identical: the creation date is the report date, the
-file id is derived from the content, and fpdf2 draws nothing from the clock.
+file id is derived from the content, and fpdf2 draws nothing from the clock. Text the fonts cannot
+draw (control characters, CJK or emoji in a label, bytes of a non-UTF-8 file name) is drawn escaped
+or as U+FFFD, with one warning naming the characters replaced.
 """
 
 from __future__ import annotations
 
 import io
 import re
+import warnings
 from pathlib import Path
 
 from actuator_design.report.content import ReportContent, Section, Table
+from actuator_design.terminal import escape_controls
+
+#: Drawn in place of a character the PDF font has no glyph for.
+REPLACEMENT = "\ufffd"
 
 FONT = "DejaVu Sans"
 MONO = "DejaVu Sans Mono"
@@ -39,6 +46,21 @@ def _document(content: ReportContent):
     from fpdf import FPDF
 
     class ReportPDF(FPDF):
+        replaced: dict[str, None] = {}
+
+        def normalize_text(self, text: str) -> str:
+            """Every text drawn passes here: control characters from input shown escaped, characters
+            the current font has no glyph for drawn as U+FFFD (recorded for one note)."""
+            text = escape_controls(text, keep_lines=True)
+            cmap = getattr(self.current_font, "cmap", None)
+            if cmap:
+                fallback = REPLACEMENT if ord(REPLACEMENT) in cmap else "?"
+                missing = {ch for ch in set(text) if ord(ch) not in cmap and ch not in "\n\t"}
+                for ch in sorted(missing):
+                    self.replaced[ch] = None
+                    text = text.replace(ch, fallback)
+            return super().normalize_text(text)
+
         def footer(self):
             self.set_y(-12)
             self.set_font(FONT, "", 7.5)
@@ -49,13 +71,14 @@ def _document(content: ReportContent):
             self.set_text_color(*INK)
 
     pdf = ReportPDF(orientation="portrait", unit="mm", format="A4")
+    pdf.replaced = {}
     for (family, style), path in _font_files().items():
         pdf.add_font(family, style, str(path))
     pdf.set_margins(16, 15, 16)
     pdf.set_auto_page_break(True, margin=18)
     pdf.set_creation_date(content.meta.date)
-    pdf.set_title(content.title)
-    pdf.set_subject(content.subtitle)
+    pdf.set_title(escape_controls(content.title))
+    pdf.set_subject(escape_controls(content.subtitle))
     pdf.set_creator("actuator-design")
     pdf.set_producer("actuator-design (fpdf2)")
     pdf.set_lang("en")
@@ -159,6 +182,21 @@ def _svg_size(svg: bytes) -> tuple[float, float]:
     return float(match.group(1)), float(match.group(2))
 
 
+def _drawable_svg(pdf, svg: bytes) -> bytes:
+    """The figure's SVG with every character its text font has no glyph for as U+FFFD (recorded in
+    ``pdf.replaced``); only text content holds non-ASCII characters, so markup is untouched."""
+    text = svg.decode("utf-8")
+    if text.isascii():
+        return svg
+    pdf.set_font(FONT, "", 8.5)
+    cmap = pdf.current_font.cmap
+    missing = sorted({ch for ch in set(text) if not ch.isascii() and ord(ch) not in cmap})
+    for ch in missing:
+        pdf.replaced[ch] = None
+        text = text.replace(ch, REPLACEMENT)
+    return text.encode("utf-8")
+
+
 def _figure(pdf, figure, width_mm: float) -> None:
     width_pt, height_pt = _svg_size(figure.svg)
     height_mm = width_mm * height_pt / width_pt
@@ -169,8 +207,8 @@ def _figure(pdf, figure, width_mm: float) -> None:
     pdf.set_fill_color(0, 0, 0)
     pdf.set_draw_color(0, 0, 0)
     pdf.set_text_color(0, 0, 0)
-    pdf.image(io.BytesIO(figure.svg), x=x, y=pdf.get_y(), w=width_mm, h=height_mm, alt_text=figure.alt,
-              title=figure.title)
+    pdf.image(io.BytesIO(_drawable_svg(pdf, figure.svg)), x=x, y=pdf.get_y(), w=width_mm, h=height_mm,
+              alt_text=escape_controls(figure.alt), title=escape_controls(figure.title))
     pdf.set_fill_color(255, 255, 255)
     pdf.set_text_color(*INK)
     pdf.set_y(pdf.get_y() + height_mm + 1.5)
@@ -227,7 +265,14 @@ def render_pdf(content: ReportContent) -> bytes:
         if section.id in ("force-length", "force-velocity", "tables", "references"):
             pdf.add_page()
         _section(pdf, content, section)
-    return bytes(pdf.output())
+    data = bytes(pdf.output())
+    if pdf.replaced:
+        shown = ", ".join(f"U+{ord(ch):04X}" for ch in list(pdf.replaced)[:8])
+        more = f" and {len(pdf.replaced) - 8} more" if len(pdf.replaced) > 8 else ""
+        warnings.warn(f"the PDF's fonts have no glyph for {len(pdf.replaced)} character(s) of the input "
+                      f"({shown}{more}); the PDF shows them as {REPLACEMENT}, the HTML report as written",
+                      UserWarning, stacklevel=2)
+    return data
 
 
 __all__ = ["render_pdf"]

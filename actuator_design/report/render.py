@@ -32,15 +32,19 @@ def report_date(environ: Mapping[str, str] | None = None) -> tuple[datetime, str
     Raises
     ------
     UsageError
-        ``SOURCE_DATE_EPOCH`` is set but not a non-negative whole number.
+        ``SOURCE_DATE_EPOCH`` is set but not a non-negative whole number, or too large for a date.
     """
     environ = os.environ if environ is None else environ
     raw = environ.get("SOURCE_DATE_EPOCH", "").strip()
     if raw:
-        if not raw.isdigit():
-            raise UsageError(f"SOURCE_DATE_EPOCH={raw!r} is not a whole number of seconds since 1970; "
+        if not (raw.isascii() and raw.isdigit()):
+            raise UsageError(f"SOURCE_DATE_EPOCH={raw[:40]!r} is not a whole number of seconds since 1970; "
                              "set it to e.g. $(git log -1 --format=%ct) or unset it")
-        return datetime.fromtimestamp(int(raw), tz=timezone.utc), "SOURCE_DATE_EPOCH"
+        try:
+            return datetime.fromtimestamp(int(raw), tz=timezone.utc), "SOURCE_DATE_EPOCH"
+        except (OverflowError, OSError, ValueError):
+            raise UsageError(f"SOURCE_DATE_EPOCH={raw[:40]!r} lies beyond the year 9999; set it to e.g. "
+                             "$(git log -1 --format=%ct) or unset it") from None
     return datetime.now(timezone.utc).replace(microsecond=0), "clock"
 
 
