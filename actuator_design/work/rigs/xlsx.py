@@ -49,10 +49,43 @@ def _cell_text(value) -> str:
     return str(value)
 
 
+#: Largest uncompressed size [bytes] of a workbook, and of any part other than a worksheet
+#: (shared strings, styles: openpyxl holds those in memory; worksheets stream).
+MAX_UNCOMPRESSED = 1024 * 1024 * 1024
+MAX_PART = 64 * 1024 * 1024
+
+
+def _check_uncompressed_size(path) -> None:
+    """Refuse a zip bomb before openpyxl inflates it: the sizes the archive declares bound what
+    :mod:`zipfile` will decompress.
+
+    Raises
+    ------
+    InputFileError
+        The workbook, or one of its non-worksheet parts, is larger than the limits uncompressed.
+    """
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            infos = archive.infolist()
+    except (zipfile.BadZipFile, OSError, ValueError, EOFError) as exc:
+        raise InputFileError(f"not a readable xlsx workbook ({type(exc).__name__}); open and re-save it in "
+                             "Excel, or export the sheet as CSV", source=path) from None
+    total = sum(info.file_size for info in infos)
+    big = [i for i in infos if i.file_size > MAX_PART and not i.filename.startswith("xl/worksheets/")]
+    if total > MAX_UNCOMPRESSED or big:
+        part = f" (its part {big[0].filename} alone {big[0].file_size / 2**20:.0f} MiB)" if big else ""
+        raise InputFileError(f"workbook unpacks to {total / 2**20:.0f} MiB{part}, more than a rig export "
+                             f"needs (at most {MAX_UNCOMPRESSED // 2**20} MiB, {MAX_PART // 2**20} MiB per "
+                             "part besides the sheets); export the sheet as CSV", source=path)
+
+
 def _open_sheet(path, name: str | None = None):
     """The workbook (read-only), the worksheet ``name`` (the first when None) and all sheet names."""
     import openpyxl
 
+    _check_uncompressed_size(path)
     try:
         workbook = openpyxl.load_workbook(path, read_only=True, data_only=True)
         names = list(workbook.sheetnames)
