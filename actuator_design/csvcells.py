@@ -31,10 +31,12 @@ def csv_cell(value):
 def frame_to_csv(frame) -> str:
     """A DataFrame as CSV text (no index, ``\\n`` line ends) with every string cell, and every
     column name, passed through :func:`csv_cell`."""
+    from pandas.api.types import is_bool_dtype, is_numeric_dtype
+
     safe = frame.rename(columns=lambda name: csv_cell(str(name)))
     for column in safe.columns:
-        if safe[column].dtype == object or str(safe[column].dtype) in ("string", "category"):
-            safe[column] = safe[column].map(csv_cell)
+        if not (is_numeric_dtype(safe[column]) or is_bool_dtype(safe[column])):
+            safe[column] = safe[column].astype(object).map(csv_cell)
     return safe.to_csv(index=False, lineterminator="\n")
 
 

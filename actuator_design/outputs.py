@@ -43,7 +43,7 @@ def _same_file(a: Path, b: Path) -> bool:
     except OSError:
         try:
             return a.resolve() == b.resolve()
-        except OSError:
+        except (OSError, RuntimeError):  # RuntimeError: a symlink loop (Python < 3.13)
             return False
 
 

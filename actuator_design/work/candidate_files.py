@@ -68,7 +68,7 @@ from actuator_design.domain.candidate import (
     SampledCurve,
 )
 from actuator_design.errors import InputFileError, ValidationError
-from actuator_design.inputs import load_json, load_toml, read_input_bytes
+from actuator_design.inputs import checked_input, load_json, load_toml, read_input_bytes
 
 SCALE_KEYS = ("lo_mm", "f0_n", "v0_mm_s")
 _SCALE_ALIASES = {"lo_mm": "lo_mm", "l0_mm": "lo_mm", "f0_n": "f0_n", "flo_n": "f0_n",
@@ -456,6 +456,7 @@ def load_candidate(path, scales: Mapping[str, float] | None = None) -> Candidate
     """
     path = Path(path)
     suffix = path.suffix.lower()
+    checked_input(path, "samples" if suffix in (".csv", ".tsv", ".txt") else "candidate")
     if suffix in (".csv", ".tsv", ".txt"):
         curve = load_samples(path, scales)
         part = {curve.kind: curve}
