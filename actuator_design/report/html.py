@@ -52,8 +52,8 @@ def inline_svg(svg: bytes, prefix: str, alt: str, title: str) -> Markup:
     text = _METADATA.sub("", text)
     text = _STYLE.sub("", text)
     text = _EMPTY_DEFS.sub("", text)
-    text = _ID.sub(lambda m: f'id="{prefix}-{m.group(1)}"', text)
-    text = _REF.sub(lambda m: f"{m.group(1)}{prefix}-{m.group(2)}", text)
+    text = _ID.sub(lambda m: f'id="{html_id(f"{prefix}-{m.group(1)}")}"', text)
+    text = _REF.sub(lambda m: f"{m.group(1)}{html_id(f'{prefix}-{m.group(2)}')}", text)
     text = _SIZE.sub(r"<svg\1", text, count=1)
     text = text.replace("'DejaVu Sans'", FONT_STACK)
     head = (f'<svg role="img" aria-labelledby="{prefix}-title" aria-describedby="{prefix}-desc" '

@@ -36,9 +36,23 @@ def _plain(value):
     return str(value)
 
 
+def _quiet_nptdms_console() -> None:
+    """npTDMS prints its log ("Last segment metadata is incomplete") with a console handler of its
+    own; switch that off so the records reach the root logger, and from there the tool's warnings
+    bridge (:mod:`actuator_design.warnings_bridge`), instead of stderr."""
+    import logging
+
+    try:
+        from nptdms.log import log_manager
+    except ImportError:  # a future npTDMS without it logs through logging alone
+        return
+    log_manager.console_handler.setLevel(logging.CRITICAL + 1)
+
+
 def _open(path):
     from nptdms import TdmsFile
 
+    _quiet_nptdms_console()
     try:
         return TdmsFile.open(path)
     except Exception as exc:  # npTDMS raises ValueError, KeyError, struct.error, ... on broken files
