@@ -29,3 +29,14 @@ def run_cli():
                               capture_output=True, text=True, cwd=cwd, env=env, timeout=timeout)
 
     return _run
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Report the size of the bad-input corpus when its test ran (README, "Errors and exit codes")."""
+    corpus = sys.modules.get("make_corpus")
+    ran = [r for r in terminalreporter.stats.get("passed", []) if "test_corpus.py" in r.nodeid]
+    if corpus is None or not ran:
+        return
+    cases = corpus.all_cases()
+    checks = sum(len(case.expect) for case in cases)
+    terminalreporter.write_line(f"bad-input corpus: {len(cases)} cases, {checks} case x command checks")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -23,6 +24,9 @@ import make_corpus as C  # noqa: E402
 from actuator_design.cli.main import main  # noqa: E402
 
 CASES = C.all_cases()
+#: What must never reach the terminal raw: C0 and C1 controls other than line feed and tab, DEL and
+#: bidirectional overrides (:mod:`actuator_design.terminal` shows them escaped).
+RAW_CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
 PAIRS = [(case, command) for case in CASES for command in case.expect]
 
 
@@ -44,6 +48,8 @@ def _digest(path: Path) -> str:
         return "dir:" + ",".join(sorted(p.name for p in path.iterdir()))
     if not path.exists():
         return "absent"
+    if not path.is_file():  # a FIFO: reading it would block
+        return "special"
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
@@ -95,6 +101,8 @@ def test_command_on_case(corpus, case, command, tmp_path, capsys):
     rc = main(_argv(corpus, case, command, tmp_path))
     captured = capsys.readouterr()
     assert "Traceback" not in captured.err + captured.out
+    raw = RAW_CONTROL.search(captured.err + captured.out)
+    assert raw is None, f"a control character reached the terminal: {raw.group()!r} in {captured.err + captured.out!r}"
     expect = case.expect[command]
     assert rc == expect.code, f"exit {rc}, expected {expect.code}; stderr: {captured.err}"
     if expect.code not in (C.OK, C.CHECK_FAILED):

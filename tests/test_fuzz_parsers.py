@@ -1,7 +1,8 @@
 """Fuzzing the parsers of every user file besides rig data (those are in test_rigs_fuzz.py): candidate
 files (TOML, JSON, CSV samples), rig profiles and ``--map`` items, user literature files and design
-files. Only the package's own errors may escape, each one line naming the file, and the file is left
-unchanged.
+files, nested to any depth. Only the package's own errors may escape, each one line naming the file,
+and the file is left unchanged. Control characters and escape sequences inserted into every kind of
+input never reach the terminal raw (the CLI run in-process).
 
 Examples per test: ACTUATOR_DESIGN_FUZZ_EXAMPLES (default 100; e.g. 5000 for a long opt-in run).
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -20,7 +22,11 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 sys.path.insert(0, str(Path(__file__).resolve().parent / "corpus"))
 import make_corpus as C  # noqa: E402
 
+from actuator_design.cli.main import main  # noqa: E402
 from actuator_design.domain.design import load_design  # noqa: E402
+from actuator_design.domain.fit_result import load_fit_json  # noqa: E402
+from actuator_design.inputs import MAX_DEPTH  # noqa: E402
+from actuator_design.terminal import escape_controls  # noqa: E402
 from actuator_design.domain.literature import load_user_literature  # noqa: E402
 from actuator_design.errors import ActuatorDesignError  # noqa: E402
 from actuator_design.work.candidate_files import load_candidate, load_candidate_spec  # noqa: E402
@@ -270,3 +276,95 @@ def test_arbitrary_bytes_in_every_parser(work, data):
     for name, parser in [("c.toml", load_candidate), ("c.json", load_candidate), ("c.csv", load_candidate),
                          ("p.toml", load_profile), ("l.csv", load_user_literature), ("d.toml", load_design)]:
         _parse(parser, work / f"bytes-{name}", data)
+
+
+# -- nesting depth ------------------------------------------------------------------------------------
+
+def _nested(depth: int, kind: str) -> str:
+    """``depth`` levels of arrays (``[[[…]]]``) or inline tables/objects around one number."""
+    if kind == "array":
+        return "[" * depth + "1" + "]" * depth
+    return "".join('{"a": ' for _ in range(depth)) + "1" + "}" * depth
+
+
+NESTED_TARGETS = {
+    "candidate.toml": (load_candidate, lambda body: f"force_length = {body.replace(': ', ' = ')}\n"),
+    "candidate.json": (load_candidate, lambda body: '{"force_length": ' + body + "}"),
+    "profile.toml": (load_profile, lambda body: f"columns = {body.replace(': ', ' = ')}\n"),
+    "design.toml": (load_design, lambda body: f"muscle = {body.replace(': ', ' = ')}\n"),
+    "fit.json": (load_fit_json, lambda body: '{"kind": "fit", "force_length": ' + body + "}"),
+}
+
+
+@pytest.mark.parametrize("target", sorted(NESTED_TARGETS))
+@FUZZ
+@given(depth=st.integers(0, 3000) | st.integers(MAX_DEPTH - 2, MAX_DEPTH + 2), kind=st.sampled_from(["array", "table"]))
+def test_nesting_depth_in_every_document_parser(work, target, depth, kind):
+    parser, wrap = NESTED_TARGETS[target]
+    path = work / f"nested-{target}"
+    text = wrap(_nested(depth, kind))
+    path.write_text(text, encoding="utf-8")
+    try:
+        parser(path)
+    except ActuatorDesignError as exc:
+        line = exc.one_line()
+        assert str(path) in line and "\n" not in line, line
+        if depth + 1 > MAX_DEPTH:
+            assert "levels deep" in line, line
+    assert path.read_text(encoding="utf-8") == text
+
+
+# -- control characters ---------------------------------------------------------------------------------
+
+RAW_CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069\ud800-\udfff]")
+CONTROLS = st.sampled_from(["\x1b]0;PWNED\x07", "\x1b[2J", "\x1b]52;c;cHduZWQ=\x07", "\r", "\x00", "\x7f",
+                            "\x9b31m", "\u202e", "\u2066", "\x08", "\x0c", "\udcff"])
+CLI_SEEDS = {
+    "check": ("c.toml", C.candidate_toml(), lambda path, rig, cand: ["check", path]),
+    "literature": ("l.csv", C.LITERATURE_HEADER + "\nu-1,Mine,-6.0,12.0,-5.0,mine2024\n",
+                   lambda path, rig, cand: ["check", cand, "--literature", path]),
+    "design": ("d.toml", C.DESIGN.format(rest_length_mm=300.0), lambda path, rig, cand: ["design", "predict", path]),
+    "inspect": ("r.csv", C.rig_table(C.recording_rows()[:200]), lambda path, rig, cand: ["inspect", path]),
+    "profile": ("p.toml", '[columns.force]\nchannel = "force"\n', lambda path, rig, cand: ["inspect", rig, "--profile", path]),
+}
+
+
+@pytest.fixture(scope="module")
+def cli_baselines(work) -> dict[str, Path]:
+    return C.write_baselines(work)
+
+
+@pytest.mark.parametrize("command", sorted(CLI_SEEDS))
+@FUZZ
+@given(data=st.data())
+def test_control_characters_in_input_never_reach_the_terminal(work, cli_baselines, capsys, command, data):
+    """Control characters and escape sequences inserted anywhere (raw, or as TOML/JSON escapes in
+    strings) are shown escaped: nothing raw reaches stdout or stderr, and no internal error."""
+    name, seed, argv = CLI_SEEDS[command]
+    text = seed
+    for _ in range(data.draw(st.integers(1, 4))):
+        at = data.draw(st.integers(0, len(text)))
+        piece = data.draw(CONTROLS)
+        if data.draw(st.booleans()) and name.endswith(".toml"):
+            piece = "".join(f"\\u{ord(ch):04x}" if not 0xD800 <= ord(ch) <= 0xDFFF else "" for ch in piece)
+        text = text[:at] + piece + text[at:]
+    path = work / f"controls-{command}-{name}"
+    raw = text.encode("utf-8", "surrogateescape")
+    path.write_bytes(raw)
+    capsys.readouterr()
+    rc = main(argv(str(path), str(cli_baselines["rig"]), str(cli_baselines["candidate"])))
+    out = capsys.readouterr()
+    assert rc in (0, 1, 3), out.err
+    found = RAW_CONTROL.search(out.out + out.err)
+    assert found is None, (found.group(), out.out[-300:], out.err)
+    assert path.read_bytes() == raw
+
+
+@FUZZ
+@given(text=st.text())
+def test_escape_controls_leaves_nothing_raw_and_printable_text_alone(text):
+    shown = escape_controls(text)
+    assert RAW_CONTROL.search(shown) is None and "\n" not in shown and "\t" not in shown
+    if not RAW_CONTROL.search(text) and "\n" not in text and "\t" not in text and "\u2028" not in text \
+            and "\u2029" not in text and "\u061c" not in text and "\u200e" not in text and "\u200f" not in text:
+        assert shown == text

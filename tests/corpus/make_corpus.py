@@ -19,6 +19,7 @@ import codecs
 import io
 import json
 import math
+import os
 import sys
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -83,7 +84,9 @@ class Case:
     content : bytes or None
         The file's bytes; ``None`` for ``kind`` other than ``"file"``.
     kind : str
-        ``"file"``, ``"directory"``, ``"missing"``, ``"unreadable"`` (mode 000) or ``"readonly-dir"``.
+        ``"file"``, ``"directory"``, ``"missing"``, ``"unreadable"`` (mode 000), ``"readonly-dir"``,
+        ``"fifo"`` (a named pipe: reading it would block forever), ``"symlink-loop"`` or
+        ``"file-as-dir"`` (a file where a directory is expected).
     expect : dict of str to Expect
         Per command of the family.
     """
@@ -183,6 +186,25 @@ def _same(commands, code: int, *words: str, **overrides: Expect) -> dict[str, Ex
     return expect
 
 
+#: Terminal escape sequences a hostile file may carry: set the window title, clear the screen, write
+#: the clipboard (OSC 52), and a right-to-left override.
+ESCAPES = ("\x1b]0;PWNED\x07", "\x1b[2J", "\x1b]52;c;cHduZWQ=\x07", "\u202e")
+DEPTH = 5000
+
+
+def _toml_escaped(text: str) -> str:
+    """``text`` inside a TOML basic string, control characters as ``\\uXXXX``."""
+    return "".join(f"\\u{ord(ch):04x}" if ord(ch) < 32 or ch == "\u202e" else ch for ch in text)
+
+
+def _deep_toml(depth: int = DEPTH, key: str = "x") -> bytes:
+    return f"{key} = {'[' * depth}{']' * depth}\n".encode()
+
+
+def _deep_json(depth: int = 100_000) -> bytes:
+    return ('{"k1": ' + "[" * depth + "]" * depth + "}").encode()
+
+
 def _binary() -> bytes:
     """Deterministic bytes with NULs and no valid text encoding (no magic number of any format)."""
     return bytes((i * 7919 + 13) % 256 for i in range(4096))
@@ -275,6 +297,20 @@ def table_cases() -> list[Case]:
              kind="missing"),
         Case("table-unreadable", "table", "unreadable.csv", _bytes(good),
              _same(cmds, BAD_INPUT, "permission"), kind="unreadable"),
+        Case("table-fifo", "table", "pipe.csv", None, _same(cmds, BAD_INPUT, "FIFO", "not a regular file"),
+             kind="fifo"),
+        Case("table-symlink-loop", "table", "loop.csv", None, _same(cmds, BAD_INPUT, "link loop"),
+             kind="symlink-loop"),
+        table("control-characters-in-header", _bytes(rig_table(header=HEADER + "," + "".join(
+            f"t{e}" for e in ESCAPES) + " [K]", rows=[r + (300.0,) for r in rows])), _same(cmds, OK)),
+        table("control-characters-in-unit", _bytes(rig_table(header=HEADER.replace("[mm]", "[blorgs\x07\x1b]"))),
+              _same(cmds, BAD_INPUT, "blorgs\\x07\\x1b", inspect=Expect(OK))),
+        table("trial-beyond-float-precision", _bytes(rig_table(rows=[(*r[:4], r[4] * 10 ** 19) for r in rows])),
+              _same(cmds, BAD_INPUT, "trial id", "2**53")),
+        table("wide-header", _bytes(",".join(f"c{i} [mm]" for i in range(20000)) + "\n"
+                                    + ",".join("1" for _ in range(20000)) + "\n"),
+              _same(cmds, BAD_INPUT, "20000 cells")),
+        table("long-comment-field", _bytes(f'# note: "{"x" * 131_100}"\n' + good), _same(cmds, OK)),
     ]
 
 
@@ -332,6 +368,19 @@ def candidate_cases() -> list[Case]:
              kind="missing"),
         Case("candidate-unreadable", "candidate", "unreadable.toml", _bytes(good),
              _same(cmds, BAD_INPUT, "permission"), kind="unreadable"),
+        Case("candidate-fifo", "candidate", "pipe.toml", None, _same(cmds, BAD_INPUT, "FIFO"), kind="fifo"),
+        Case("candidate-symlink-loop", "candidate", "loop.toml", None, _same(cmds, BAD_INPUT, "link loop"),
+             kind="symlink-loop"),
+        cand("deep-toml", "deep.toml", _deep_toml(), BAD_INPUT, "levels deep"),
+        cand("deep-json", "deep.json", _deep_json(), BAD_INPUT, "levels deep"),
+        cand("deep-tables", "tables.toml", b"".join(f"[{'.'.join(['t'] * n)}]\n".encode() for n in (1, 40)),
+             BAD_INPUT, "levels deep"),
+        cand("oversize", "big.toml", _bytes(good) + b"#" * (5 * 2 ** 20) + b"\n", BAD_INPUT, "MiB", "at most"),
+        Case("candidate-control-characters-in-name", "candidate", "escapes.toml",
+             _bytes(good.replace('name = "corpus"', f'name = "{_toml_escaped("".join(ESCAPES))}"')),
+             _same(cmds, OK)),
+        cand("samples-outside-folder", "outside.toml", b'[force_length]\nsamples = "/etc/passwd"\n', BAD_INPUT,
+             "samples", "folder"),
     ]
 
 
@@ -358,6 +407,11 @@ def design_cases() -> list[Case]:
         design("directory", None, BAD_INPUT, "directory", kind="directory"),
         design("missing", None, BAD_INPUT, "not found", kind="missing"),
         design("unreadable", _bytes(good), BAD_INPUT, "permission", kind="unreadable"),
+        design("fifo", None, BAD_INPUT, "FIFO", kind="fifo"),
+        design("deep", _bytes(good) + _deep_toml(key="deep"), BAD_INPUT, "levels deep"),
+        design("oversize", _bytes(good) + b"#" * (2 * 2 ** 20) + b"\n", BAD_INPUT, "MiB", "at most"),
+        design("control-characters-in-name", _bytes(good.replace('"corpus-design"', '"'
+                                                                  + _toml_escaped("".join(ESCAPES)) + '"')), OK),
     ]
 
 
@@ -387,6 +441,11 @@ def literature_cases() -> list[Case]:
         lit("directory", None, BAD_INPUT, "directory", kind="directory"),
         lit("missing", None, BAD_INPUT, "not found", kind="missing"),
         lit("unreadable", _bytes(LITERATURE_HEADER + "\n" + row), BAD_INPUT, "permission", kind="unreadable"),
+        lit("fifo", None, BAD_INPUT, "FIFO", kind="fifo"),
+        lit("oversize", _bytes(LITERATURE_HEADER + "\n" + "".join(f"u-{i},Mine,-6.0,12.0,-5.0,mine2024\n"
+                                                                 for i in range(150_000))), BAD_INPUT, "MiB"),
+        lit("control-characters-in-label", _bytes(LITERATURE_HEADER + "\n" + row.replace("Mine", "".join(ESCAPES))),
+            OK),
     ]
 
 
@@ -408,6 +467,9 @@ def profile_cases() -> list[Case]:
              {"import": Expect(BAD_INPUT, ("profile maps force", "Load"), names="rig"), "inspect": Expect(OK)}),
         profile("directory", None, BAD_INPUT, "directory", kind="directory"),
         profile("missing", None, BAD_INPUT, "not found", kind="missing"),
+        profile("fifo", None, BAD_INPUT, "FIFO", kind="fifo"),
+        profile("deep", _deep_toml(), BAD_INPUT, "levels deep"),
+        profile("oversize", b"#" * (2 * 2 ** 20) + b"\n", BAD_INPUT, "MiB", "at most"),
     ]
 
 
@@ -419,6 +481,8 @@ def output_cases() -> list[Case]:
              kind="missing"),
         Case("output-readonly-dir", "output", "read-only-dir", None, _same(cmds, OUTPUT, "not writable"),
              kind="readonly-dir"),
+        Case("output-dir-is-a-file", "output", "a-file", b"not a directory\n",
+             _same(cmds, OUTPUT, "not a directory"), kind="file-as-dir"),
     ]
 
 
@@ -445,10 +509,16 @@ def write_case(root: Path, case: Case) -> Path:
         path.mkdir()
         if case.kind == "readonly-dir":
             path.chmod(0o555)
-    elif case.kind == "file" or case.kind == "unreadable":
+    elif case.kind in ("file", "unreadable", "file-as-dir"):
         path.write_bytes(case.content)
         if case.kind == "unreadable":
             path.chmod(0)
+    elif case.kind == "fifo":
+        os.mkfifo(path)
+    elif case.kind == "symlink-loop":
+        other = path.with_name(path.name + ".other")
+        os.symlink(other.name, path)
+        os.symlink(path.name, other)
     case.path = str(path)
     return path
 
