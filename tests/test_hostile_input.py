@@ -204,8 +204,12 @@ SPECIAL_FILES = {
 }
 
 
-@pytest.mark.parametrize("family", SPECIAL_FILES)
-@pytest.mark.parametrize("kind", ["fifo", "dev-zero", "sparse-5gb", "symlink-loop"])
+# Rig files stream and have no size limit, so the 5 GB sparse file is a case for the small inputs only.
+SPECIAL_CASES = [(family, kind) for kind in ("fifo", "dev-zero", "sparse-5gb", "symlink-loop")
+                 for family in SPECIAL_FILES if not (family == "rig" and kind == "sparse-5gb")]
+
+
+@pytest.mark.parametrize(("family", "kind"), SPECIAL_CASES, ids=[f"{k}-{f}" for f, k in SPECIAL_CASES])
 def test_special_and_huge_files_are_refused_before_reading(work, family, kind):
     suffix = {"candidate": ".toml", "literature": ".csv", "profile": ".toml", "design": ".toml", "rig": ".csv"}[family]
     path = work / f"special{suffix}"
@@ -214,8 +218,6 @@ def test_special_and_huge_files_are_refused_before_reading(work, family, kind):
     elif kind == "dev-zero":
         path = Path("/dev/zero")
     elif kind == "sparse-5gb":
-        if family == "rig":
-            pytest.skip("rig files stream and have no size limit")
         with open(path, "wb") as handle:
             handle.truncate(5 * 2 ** 30)
     else:
