@@ -101,7 +101,7 @@ def test_bad_compare_values_are_usage_errors(tmp_path, capsys, argv):
     capsys.readouterr()
     assert main(["check", str(fit), *argv]) == 2
     err = capsys.readouterr().err
-    assert err.startswith(f"error: {argv[0]}") and err.count("\n") == 1
+    assert err.startswith("error: ") and argv[0] in err and err.count("\n") == 1
 
 
 def test_old_spellings_work_with_a_note(tmp_path, capsys):

@@ -34,6 +34,7 @@ def command(
     The extraction is the one `fit` and `report` run.
     """
     from actuator_design.cli.rig_options import split_paths_and_map
+    from actuator_design.csvcells import frame_to_csv
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.bench_fit import extract_points
     from actuator_design.work.extract import points_frame
@@ -46,7 +47,7 @@ def command(
         check_output_path(output, inputs=paths, force=force)
     points = extract_points(paths, options)
     if output is not None:
-        write_text_atomic(output, points_frame(points).to_csv(index=False, lineterminator="\n"))
+        write_text_atomic(output, frame_to_csv(points_frame(points)))
     if json_out:
         emit_json({"sources": [str(p) for p in paths], "protocol": protocol,
                    "points": [p.to_dict() for p in points]})

@@ -88,7 +88,7 @@ DEPRECATIONS: list[str] = []
 
 def deprecated(old: str, new: str) -> None:
     """Note that ``old`` is a deprecated spelling of ``new`` (shown on stderr when the run ends)."""
-    DEPRECATIONS.append(f"note: {old} is deprecated; use {new} (the old spelling works until the next release)")
+    DEPRECATIONS.append(f"{old} is deprecated; use {new} (the old spelling works until the next release)")
 
 
 def reader_name(reader: Optional[str], old: Optional[str]) -> Optional[str]:
@@ -164,7 +164,7 @@ def envelope_options(envelope: Optional[str], rows: Optional[List[str]], literat
 def compare_settings(precision: str, tolerance: float, min_coverage: float, peak_margin: float,
                      eccentric_range: Optional[Tuple[float, float]]):
     """:class:`~actuator_design.work.compare.settings.CompareSettings`; a bad value is a usage error."""
-    from actuator_design.errors import UsageError, ValidationError
+    from actuator_design.errors import ParameterError, UsageError
     from actuator_design.work.compare.settings import CompareSettings
 
     flags = {"precision": "--precision", "tolerance": "--tolerance", "minimum coverage": "--min-coverage",
@@ -172,7 +172,7 @@ def compare_settings(precision: str, tolerance: float, min_coverage: float, peak
     try:
         return CompareSettings(precision=precision, tolerance=tolerance, min_coverage=min_coverage,
                                peak_margin=peak_margin, eccentric_range=eccentric_range)
-    except ValidationError as exc:
+    except ParameterError as exc:
         flag = next((f for word, f in flags.items() if exc.message.startswith(word)), "a compare option")
         raise UsageError(f"{flag}: {exc.message}") from None
 

@@ -34,7 +34,6 @@ scale is undefined.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,6 +44,7 @@ from actuator_design.domain.fit_parts import (  # noqa: F401  (re-exported: the 
 )
 from actuator_design.domain.presentation import Reporting
 from actuator_design.errors import InputFileError
+from actuator_design.inputs import load_json, read_input_bytes
 
 
 @dataclass(frozen=True, repr=False)
@@ -199,13 +199,8 @@ def load_fit_json(path) -> FitReport:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputFileError(f"cannot read fit file ({exc.strerror})", source=path) from None
+        text = read_input_bytes(path, "fit").decode("utf-8")
     except UnicodeDecodeError:
         raise InputFileError("fit file is not UTF-8 text", source=path) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputFileError(f"fit file is not valid JSON ({exc.msg} at line {exc.lineno})", source=path) from None
+    data = load_json(text, path)
     return FitReport.from_dict(data, source=path)

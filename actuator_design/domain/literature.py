@@ -13,12 +13,14 @@ import io
 import math
 import os
 import tomllib
+from collections import Counter
 from dataclasses import dataclass, field
 from functools import lru_cache
 from types import MappingProxyType
 from typing import Iterable, Mapping
 
 from actuator_design.errors import InputFileError, ValidationError
+from actuator_design.inputs import read_input_bytes
 from actuator_design.resources import data_file
 
 FORCE_LENGTH_PARAMETERS = ("k1", "k2", "k3")
@@ -140,8 +142,8 @@ class LiteratureDatabase:
     captions: Mapping[int, str] = field(default_factory=dict)
 
     def __post_init__(self):
-        ids = [r.id for r in self.rows]
-        dup = sorted({i for i in ids if ids.count(i) > 1})
+        counts = Counter(r.id for r in self.rows)  # O(n): a user file may hold thousands of rows
+        dup = sorted(i for i, n in counts.items() if n > 1)
         if dup:
             raise ValidationError(f"duplicate literature row id {dup[0]!r}; give every row a unique id")
 
@@ -360,14 +362,7 @@ def load_user_literature(path: os.PathLike | str) -> list[LiteratureRow]:
         names the file, the line and row id, and the problem.
     """
     source = str(path)
-    try:
-        raw = open(path, "rb").read()
-    except IsADirectoryError:
-        raise InputFileError("is a directory; give a CSV file", source=source) from None
-    except FileNotFoundError:
-        raise InputFileError("file not found; check the path", source=source) from None
-    except PermissionError:
-        raise InputFileError("permission denied; make the file readable", source=source) from None
+    raw = read_input_bytes(path, "literature")
     if not raw.strip():
         raise InputFileError("file is empty; give a CSV with a header and rows", source=source)
     if b"\x00" in raw:

@@ -55,10 +55,9 @@ Several files can form one candidate: ``fl.csv+fv.csv`` (see :func:`load_candida
 from __future__ import annotations
 
 import csv
-import json
 import math
+import os
 import re
-import tomllib
 from pathlib import Path
 from typing import Mapping
 
@@ -69,6 +68,7 @@ from actuator_design.domain.candidate import (
     SampledCurve,
 )
 from actuator_design.errors import InputFileError, ValidationError
+from actuator_design.inputs import checked_input, load_json, load_toml, read_input_bytes
 
 SCALE_KEYS = ("lo_mm", "f0_n", "v0_mm_s")
 _SCALE_ALIASES = {"lo_mm": "lo_mm", "l0_mm": "lo_mm", "f0_n": "f0_n", "flo_n": "f0_n",
@@ -98,21 +98,31 @@ def _number(value, key: str, source) -> float:
     return number
 
 
-def _read_text(path: Path) -> str:
+def _read_text(path: Path, kind: str = "candidate") -> str:
+    """The text of a candidate (or samples) file, through the input gate (:mod:`actuator_design.inputs`)."""
     try:
-        return path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputFileError("candidate file not found; check the path", source=path) from None
-    except IsADirectoryError:
-        raise InputFileError("is a directory, not a candidate file", source=path) from None
-    except OSError as exc:
-        raise InputFileError(f"cannot read candidate file ({exc.strerror})", source=path) from None
+        return read_input_bytes(path, kind).decode("utf-8-sig")
     except UnicodeDecodeError:
         raise InputFileError("candidate file is not UTF-8 text (binary?); give a .toml, .json or .csv",
                              source=path) from None
 
 
 # -- samples ------------------------------------------------------------------------------------
+
+def _cells(line: str, delimiter: str, path, lineno: int) -> list[str]:
+    """The cells of one samples line.
+
+    Raises
+    ------
+    InputFileError
+        The line cannot be split (a cell longer than the csv module's limit, a stray quote).
+    """
+    try:
+        return next(csv.reader([line], delimiter=delimiter), [])
+    except csv.Error as exc:
+        raise InputFileError(f"line cannot be split into cells ({exc}); write one number per cell",
+                             source=path, where=f"line {lineno}") from None
+
 
 def _parse_column(header: str, source) -> tuple[str, str | None]:
     """``(quantity, unit or None)`` of a column name; None unit means normalized."""
@@ -194,7 +204,7 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
         not strictly increasing, non-positive lengths, dimensional columns without their scale.
     """
     path = Path(path)
-    text = _read_text(path)
+    text = _read_text(path, "samples")
     lines = text.splitlines()
     comments = [ln for ln in lines if ln.lstrip().startswith("#")]
     body = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]
@@ -203,7 +213,7 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
                              source=path)
     header_line = body[0][1]
     delimiter = max((",", ";", "\t"), key=header_line.count)
-    header = next(csv.reader([header_line], delimiter=delimiter))
+    header = _cells(header_line, delimiter, path, body[0][0])
     columns = [_parse_column(h, path) for h in header]
     quantities = [q for q, _ in columns]
     for q in set(quantities):
@@ -218,7 +228,7 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
     kind = FORCE_LENGTH if xq == "l" else FORCE_VELOCITY
     values = {q: [] for q in quantities}
     for lineno, line in body[1:]:
-        cells = next(csv.reader([line], delimiter=delimiter))
+        cells = _cells(line, delimiter, path, lineno)
         if len(cells) != len(header):
             raise InputFileError(f"{len(cells)} values where the header has {len(header)}", source=path,
                                  where=f"line {lineno}")
@@ -260,16 +270,25 @@ def load_samples(path, scales: Mapping[str, float] | None = None) -> SampledCurv
 def _samples_path(value, part: str, source, base: Path) -> Path:
     """The CSV a part's ``samples`` key points at, relative to the candidate file's folder.
 
+    A candidate file may be shared; the path it names must therefore stay inside its own folder and
+    name a samples table (``.csv``, ``.tsv``, ``.txt``), so that a candidate cannot make the tool read
+    (and quote in an error) an arbitrary file such as ``/etc/passwd``.
+
     Raises
     ------
     ValidationError
-        The value is not a file name, or no such file exists; the message names the candidate file.
+        The value is not a relative file name inside the folder, not a samples table, or no such file
+        exists; the message names the candidate file.
     """
     where = f"{part}.samples"
     if not isinstance(value, str) or not value.strip() or "\x00" in value:
         raise ValidationError(f"samples = {value!r} is not a file name; give the CSV's path relative to "
                               "this file, like samples = \"fl.csv\"", source=source, where=where)
     path = base / value
+    inside = Path(os.path.normpath(os.path.abspath(path))).is_relative_to(os.path.abspath(base))
+    if Path(value).is_absolute() or not inside or path.suffix.lower() not in (".csv", ".tsv", ".txt"):
+        raise ValidationError(f"samples = {value!r} must name a .csv file in this file's folder (a relative "
+                              "path, without '..' leading out of it)", source=source, where=where)
     if not path.is_file():
         raise ValidationError(f"samples file {value!r} not found in '{base}'; check the path (relative to "
                               "this file)", source=source, where=where)
@@ -452,22 +471,15 @@ def load_candidate(path, scales: Mapping[str, float] | None = None) -> Candidate
     """
     path = Path(path)
     suffix = path.suffix.lower()
+    checked_input(path, "samples" if suffix in (".csv", ".tsv", ".txt") else "candidate")
     if suffix in (".csv", ".tsv", ".txt"):
         curve = load_samples(path, scales)
         part = {curve.kind: curve}
         return Candidate(name=path.stem, sources=(str(path),), scales=dict(curve.scales), **part)
     if suffix == ".toml":
-        text = _read_text(path)
-        try:
-            doc = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise InputFileError(f"not valid TOML ({' '.join(str(exc).split())})", source=path) from None
+        doc = load_toml(_read_text(path), path)
     elif suffix == ".json":
-        text = _read_text(path)
-        try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputFileError(f"not valid JSON ({exc.msg} at line {exc.lineno})", source=path) from None
+        doc = load_json(_read_text(path), path)
     else:
         raise InputFileError(f"unknown candidate file type {suffix or '(none)'!r}; use .toml or .json "
                              "(parameters, fit result) or .csv (samples)", source=path)

@@ -39,7 +39,6 @@ is still scored, so actuators of any curve shape are compared by the same rule.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
@@ -61,6 +60,7 @@ from actuator_design.domain.fit_result import FitReport
 from actuator_design.domain.score import Score
 from actuator_design.digest import file_sha256
 from actuator_design.errors import InputFileError, UsageError
+from actuator_design.inputs import load_json, read_input_bytes
 from actuator_design.work.options import DEFAULT_ISOMETRIC_VELOCITY, PipelineOptions
 
 SAMPLE_COLUMNS = {"l", "f", "v", "l/lo", "f/flo", "v/vlo"}
@@ -87,10 +87,11 @@ def _head_text(path: Path, limit: int = 8192) -> str:
 
 
 def _read_json(path: Path):
-    """The parsed JSON document of ``path``, or None when it is not UTF-8 JSON."""
+    """The parsed JSON document of ``path`` (size- and depth-bounded), or None when it is not UTF-8 JSON;
+    the candidate reader then words the error."""
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return load_json(read_input_bytes(path, "fit").decode("utf-8"), path)
+    except (OSError, ValueError):
         return None
 
 
