@@ -44,3 +44,17 @@ def activation_text(value, unit) -> str:
     if unit == "Pa":
         return f"{value / 1e3:.4g} kPa"
     return f"{value:g} {unit or ''}".strip()
+
+
+def labelled_values_text(labels) -> str:
+    """Labelled protocol values as text: ``{"offset_s": 0.012, "pulses": 4.0}`` ->
+    ``offset 0.012 s, pulses 4`` (the unit is the key's suffix: ``_s``, ``_hz``, ``_ms``, ``_mm``)."""
+    units = {"s": "s", "hz": "Hz", "ms": "ms", "mm": "mm"}
+    parts = []
+    for key, value in (labels or {}).items():
+        name, _, suffix = key.rpartition("_")
+        if suffix not in units:
+            name, suffix = key, ""
+        number = f"{value:g}" if isinstance(value, (int, float)) else str(value)
+        parts.append(f"{name.replace('_', ' ')} {number} {units.get(suffix, '')}".rstrip())
+    return ", ".join(parts)

@@ -105,3 +105,24 @@ def test_end_row_only_dropped_when_zero(tmp_path):
     assert len(with_end) == len(without) == F.N_ROWS
     assert without.attrs["actuator_design"]["notes"] == []
     assert "end-of-record" in with_end.attrs["actuator_design"]["notes"][0]
+
+
+WORKLOOP = TWITCH.with_name("workloop.ddf")
+
+
+@pytest.mark.skipif(not WORKLOOP.exists(), reason="../shared/rig-samples not present")
+def test_workloop_protocol_values_are_labelled():
+    """The file's 'Stimulus-Train .012, 300, 0.2, 4, 28': offset [s], pulse frequency [Hz], pulse width
+    [ms], pulses per train (a count, not 4 s) and train frequency [Hz]; 'Sine Wave 28,3.15,6'."""
+    steps = read_bench(WORKLOOP).attrs["actuator_design"]["protocol"]
+    assert steps[0]["parameter_values"] == [0.012, 300.0, 0.2, 4.0, 28.0]
+    assert steps[0]["parameter_labels"] == {"offset_s": 0.012, "frequency_hz": 300.0, "pulse_width_ms": 0.2,
+                                            "pulses": 4.0, "cycle_frequency_hz": 28.0}
+    assert steps[1]["parameter_labels"] == {"frequency_hz": 28.0, "amplitude_mm": 3.15, "cycles": 6.0}
+    assert "parameter_labels" not in steps[3]  # Stop has no values
+
+
+@needs_twitch
+def test_twitch_protocol_values_are_labelled(twitch):
+    step = twitch.attrs["actuator_design"]["protocol"][0]
+    assert step["parameter_labels"] == {"offset_s": 0.1, "pulse_width_ms": 0.2}

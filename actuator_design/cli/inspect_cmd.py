@@ -11,7 +11,7 @@ from actuator_design.cli.common import JsonOption, console, emit_json
 from actuator_design.cli.rig_options import (
     FormatOption, MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
 )
-from actuator_design.formatting import fmt
+from actuator_design.formatting import fmt, labelled_values_text
 
 
 def command(
@@ -76,10 +76,12 @@ def _print_human(info: dict) -> None:
     if info["protocol"]:
         protocol = Table(title="Protocol", title_justify="left")
         for col in ("wait [s]", "action", "port", "parameters"):
-            protocol.add_column(escape(col), no_wrap=True)
+            protocol.add_column(escape(col), no_wrap=col != "parameters")
         for step in info["protocol"]:
             protocol.add_row(fmt(step.get("wait_s")), escape(step.get("action") or ""),
-                             escape(step.get("port") or ""), escape(step.get("parameters") or ""))
+                             escape(step.get("port") or ""),
+                             escape(labelled_values_text(step.get("parameter_labels"))
+                                    or step.get("parameters") or ""))
         out.print(protocol)
     for note in info["notes"]:
         out.print(escape(f"  note: {note}"))

@@ -22,7 +22,13 @@ Layout (tab-separated text, see DESIGN.md §3)::
 
 The data are volts; the physical value of a calibrated channel is ``(volts + offset) × scale`` in the
 channel's unit, applied once here. ``Sample`` is the sample counter (time = sample / rate) and ``Stim``
-the stimulator TTL (0/1), both uncalibrated. DMC ends a recording with one row of exact zeros in every
+the stimulator TTL (0/1), both uncalibrated. Each protocol step keeps its raw ``parameter_values`` and,
+for the actions whose layout is known, the same values labelled (``parameter_labels``, key = name and
+unit; :data:`PARAMETER_LABELS`): ``Stimulus-Train`` is offset [s], pulse frequency [Hz], pulse width
+[ms], pulses per train and train (cycle) frequency [Hz] (the fourth value is a pulse count, not a
+duration); ``Stimulus-Tetanus`` offset [s], frequency [Hz], pulse width [ms], duration [s];
+``Stimulus-Twitch`` offset [s], pulse width [ms]; ``Sine Wave`` frequency [Hz], amplitude [mm],
+cycles; ``Ramp`` length [mm], duration [s]; ``Step`` length [mm]. DMC ends a recording with one row of exact zeros in every
 channel (the workloopR sample files all do); that row is not a sample and is dropped, with a note.
 """
 
@@ -40,6 +46,15 @@ from actuator_design.work.rigs.source import Channel, FileProbe, RawChunk, RigSo
 READER = "aurora_ddf"
 READER_VERSION = "1"
 _SIGNATURE = re.compile(r"^DMC.*Data File", re.IGNORECASE)
+#: Labels of the parameter values of the DMC protocol actions (action name in lower case).
+PARAMETER_LABELS = {
+    "stimulus-train": ("offset_s", "frequency_hz", "pulse_width_ms", "pulses", "cycle_frequency_hz"),
+    "stimulus-tetanus": ("offset_s", "frequency_hz", "pulse_width_ms", "duration_s"),
+    "stimulus-twitch": ("offset_s", "pulse_width_ms"),
+    "sine wave": ("frequency_hz", "amplitude_mm", "cycles"),
+    "ramp": ("length_mm", "duration_s"),
+    "step": ("length_mm",),
+}
 _CALIBRATION_ROWS = {"channel": "channel", "units": "units", "scale": "scale_units_per_volt",
                      "offset": "offset_volts", "tads": "tads"}
 
@@ -129,6 +144,9 @@ def _parse_protocol(lines: list[str], start: int, stop: int) -> list[dict]:
                     break
         step = {"wait_s": wait, "action": cells[1], "port": cells[2] or None,
                 "parameters": cells[3] or None, "parameter_values": values or []}
+        labels = PARAMETER_LABELS.get(cells[1].lower())
+        if labels and values:
+            step["parameter_labels"] = dict(zip(labels, values))
         extra = [c for c in cells[4:] if c]
         if extra:
             step["extra"] = extra
