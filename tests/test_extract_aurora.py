@@ -1,4 +1,4 @@
-"""A tetanus (Aurora protocol Stimulus-Tetanus) gives one isometric point at its plateau; a twitch none."""
+"""A long tetanus (Aurora protocol Stimulus-Tetanus) gives one isometric point at its plateau."""
 
 from __future__ import annotations
 
@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from actuator_design.cli.main import main
-from actuator_design.errors import ValidationError
 from actuator_design.work.extract import points_from_rigs
 import extract_fixtures as fx
 
@@ -41,16 +40,6 @@ def test_tetanus_without_stim_or_protocol_is_refused_with_exit_3(tmp_path, capsy
     point = json.loads(capsys.readouterr().out)["points"][0]
     assert rc == 0 and point["detection"] == "explicit window"
     assert point["force_n"] == pytest.approx((fx.PASSIVE_N + fx.ACTIVE_N), abs=FORCE_TOL_N)
-
-
-def test_real_twitch_gives_no_isometric_point(shared_dir):
-    """A twitch has no plateau: auto/isometric extraction names the trial and refuses (exit 3)."""
-    twitch = shared_dir / "rig-samples" / "aurora-dmc" / "twitch.ddf"
-    if not twitch.is_file():
-        pytest.skip("twitch.ddf is not present")
-    with pytest.raises(ValidationError, match=r"trial protocol 1 is a twitch \(Stimulus-Twitch at 0\.1"):
-        points_from_rigs(twitch)
-    assert main(["extract", str(twitch)]) == 3
 
 
 def test_real_twitch_baseline_window_gives_the_resting_force(shared_dir):

@@ -31,35 +31,52 @@ def command(
     output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="points.csv",
                                           help="Write the points as CSV (units in the column names)."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
+    strict: bool = typer.Option(False, "--strict",
+                                help="Refuse (exit 3) a point that carries a warning, e.g. an explicit window "
+                                     "over an unsteady force."),
 ) -> None:
     """Extract steady-state points (isometric plateaus, quick-release and ramp velocities) from rig files.
 
     Trials come from the trial column, the Aurora protocol array or the stim channel; --window overrides.
-    Each point keeps its file, trial, protocol, window and diagnostics (noise, drift, passive force).
+    Each trial's protocol is decided from evidence: --protocol or the profile, then the recording's
+    protocol metadata (DMC Stimulus-Twitch/-Tetanus/-Train, Sine Wave, Ramp), then its signals; the
+    evidence is printed under the table. Twitches and tetani give their peak (or plateau) minus the
+    pre-stimulus baseline; work loops are recognized and listed as skipped. Each point keeps its file,
+    trial, protocol, window and diagnostics (noise, drift, passive force).
     """
     from actuator_design.outputs import check_output_path, write_text_atomic
-    from actuator_design.work.extract import ExtractSettings, points_frame, points_from_rigs
+    from actuator_design.work.extract import ExtractSettings, extract_rigs, points_frame
 
     paths, items = split_paths_and_map(rigfiles, map_items)
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
-    settings = ExtractSettings(at_length_m=None if at_length is None else at_length * 1e-3)
+    settings = ExtractSettings(at_length_m=None if at_length is None else at_length * 1e-3, strict=strict)
     rig_profile = profile_with_sheet(profile, sheet)
-    points = points_from_rigs(paths, protocol=protocol, window=window or None, format=format,
+    extraction = extract_rigs(paths, protocol=protocol, window=window or None, format=format,
                               mapping=items or None, profile=rig_profile, settings=settings)
+    points = extraction.points
     if output is not None:
         write_text_atomic(output, points_frame(points).to_csv(index=False, lineterminator="\n"))
     if json_out:
-        emit_json({"sources": [str(p) for p in paths], "protocol": protocol,
-                   "points": [p.to_dict() for p in points]})
+        emit_json({"sources": [str(p) for p in paths], "protocol": protocol, **extraction.to_dict()})
         return
     table, legend = _points_table(points)
     out = console()
     out.print(table)
-    for line in legend:
+    for line in legend + _evidence_lines(extraction):
         out.print(line, markup=False)
     if output is not None:
         out.print(f"wrote {output}")
+
+
+def _evidence_lines(extraction) -> list[str]:
+    """Per trial: what its protocol was decided from, its warnings; then the skipped trials."""
+    lines = []
+    for p in extraction.points:
+        lines.append(f"trial {p.trial}: {p.protocol} from {p.evidence or p.detection}")
+        lines.extend(f"  warning: {w}" for w in p.warnings)
+    lines.extend(f"skipped: {s.reason}" for s in extraction.skipped)
+    return lines
 
 
 _COLUMNS = (("trial", "left"), ("protocol", "left"), ("role", "left"), ("window\n[s]", "left"),

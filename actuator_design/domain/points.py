@@ -76,6 +76,12 @@ class BenchPoint:
         ``"explicit window"``) and the window (``"detected"`` or ``"explicit"``).
     diagnostics : dict
         Window length, sample count, noise, drift and other checks of the window (JSON-ready).
+    evidence : str
+        What the trial's protocol was decided from: the protocol given, the recording's protocol
+        metadata (``"protocol array: Stimulus-Tetanus at 0.1 s (...)"``) or its signals.
+    warnings : tuple of str
+        Why the point is weaker than it looks (an explicit window over an unsteady signal, a
+        velocity that drifts over its window).
     """
 
     protocol: str
@@ -92,6 +98,8 @@ class BenchPoint:
     passive_force_n: float | None = None
     detection: str = ""
     diagnostics: dict = field(default_factory=dict)
+    evidence: str = ""
+    warnings: tuple = ()
 
     def to_dict(self) -> dict:
         """JSON-ready dict; dimensional keys carry their unit (mm, N, mm/s)."""
@@ -102,4 +110,100 @@ class BenchPoint:
                 "velocity_mm_s": _num(self.velocity_m_s * 1e3), "activation": _num(self.activation),
                 "activation_unit": self.activation_unit, "total_force_n": _num(self.total_force_n),
                 "passive_force_n": _num(self.passive_force_n), "detection": self.detection,
-                "diagnostics": _plain(self.diagnostics)}
+                "evidence": self.evidence, "warnings": list(self.warnings), "diagnostics": _plain(self.diagnostics)}
+
+
+@dataclass(frozen=True)
+class SkippedTrial:
+    """A trial recognized but giving no steady-state point (a work loop, a re-stretch ramp alone).
+
+    Attributes
+    ----------
+    source : str
+    trial : int or str
+    protocol : str
+        What the trial was recognized as (``"work loop"``).
+    evidence : str
+        What that rests on.
+    reason : str
+        One line: why there is no point and what to do instead.
+    """
+
+    source: str
+    trial: object
+    protocol: str
+    evidence: str
+    reason: str
+
+    def to_dict(self) -> dict:
+        trial = self.trial if isinstance(self.trial, (int, str)) else str(self.trial)
+        return {"source": self.source, "trial": trial, "protocol": self.protocol, "evidence": self.evidence,
+                "reason": self.reason}
+
+
+@dataclass(frozen=True)
+class Extraction:
+    """The points of one or more recordings and the trials that gave none.
+
+    Attributes
+    ----------
+    points : tuple of BenchPoint
+    skipped : tuple of SkippedTrial
+    """
+
+    points: tuple = ()
+    skipped: tuple = ()
+
+    def __repr__(self) -> str:
+        return f"Extraction({len(self.points)} points, {len(self.skipped)} trials skipped)"
+
+    def to_dict(self) -> dict:
+        """JSON-ready: ``points`` and ``skipped`` (each as its own ``to_dict``)."""
+        return {"points": [p.to_dict() for p in self.points], "skipped": [s.to_dict() for s in self.skipped]}
+
+    def report(self) -> str:
+        """Plain text: one line per point (trial, protocol, force, velocity, evidence) and per skipped trial."""
+        lines = [repr(self)]
+        for p in self.points:
+            lines.append(f"  trial {p.trial}: {p.protocol} {p.role}, {p.force_n:.4g} N at {p.length_m * 1e3:.4g} mm, "
+                         f"{p.velocity_m_s * 1e3:.4g} mm/s; {p.evidence or p.detection}")
+            lines.extend(f"    warning: {w}" for w in p.warnings)
+        lines.extend(f"  trial {s.trial}: skipped, {s.reason}" for s in self.skipped)
+        return "\n".join(lines)
+
+    def _repr_html_(self) -> str:
+        from html import escape
+
+        return "<pre>" + escape(self.report()) + "</pre>"
+
+    def to_frame(self):
+        """The points as a tidy DataFrame (one row per point, SI units in the column names)."""
+        import pandas as pd
+
+        return pd.DataFrame([{"source": p.source, "trial": p.trial, "protocol": p.protocol, "role": p.role,
+                              "length_m": p.length_m, "force_n": p.force_n, "velocity_m_s": p.velocity_m_s,
+                              "total_force_n": p.total_force_n, "passive_force_n": p.passive_force_n,
+                              "activation": p.activation, "evidence": p.evidence} for p in self.points])
+
+    def plot(self, ax=None):
+        """Force [N] against length [mm] of the isometric points and against velocity [mm/s] of the others.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots()
+        iso = [p for p in self.points if p.protocol == "isometric"]
+        moving = [p for p in self.points if p.protocol != "isometric"]
+        if moving:
+            ax.plot([p.velocity_m_s * 1e3 for p in moving], [p.force_n for p in moving], "o", label="releases, ramps")
+            ax.set_xlabel("shortening velocity [mm/s]")
+        else:
+            ax.plot([p.length_m * 1e3 for p in iso], [p.force_n for p in iso], "o", label="isometric")
+            ax.set_xlabel("length [mm]")
+        ax.set_ylabel("force [N]")
+        ax.legend()
+        return ax

@@ -268,7 +268,7 @@ def _numbered(sections: tuple[Section, ...]) -> tuple[Section, ...]:
 
 
 def build_content(assessment: Assessment, figures: tuple[Figure, ...], extraction_figures: tuple[Figure, ...],
-                  extraction_table: Table | None, meta: ReportMeta) -> ReportContent:
+                  extraction_tables: tuple[Table, ...], meta: ReportMeta) -> ReportContent:
     """Assemble the seven sections of the report.
 
     Parameters
@@ -278,8 +278,9 @@ def build_content(assessment: Assessment, figures: tuple[Figure, ...], extractio
         The force-length and force-velocity figures.
     extraction_figures : tuple of Figure
         Per-trial small multiples (may be empty).
-    extraction_table : Table or None
-        The extracted points with their windows and diagnostics.
+    extraction_tables : tuple of Table
+        The extracted points with their windows and diagnostics, and the evidence of each trial's
+        protocol (empty without extraction).
     meta : ReportMeta
 
     Returns
@@ -302,7 +303,7 @@ def build_content(assessment: Assessment, figures: tuple[Figure, ...], extractio
     tables = (parameter_table(assessment), criteria_table(assessment), *fit_tables(assessment))
     fit_note = () if assessment.fit is not None else (
         "The candidate was given as parameters or sampled curves: no fit was made, so there is no fit quality.",)
-    data_tables = [t for t in (extraction_table, provenance_table(assessment), units_table(assessment),
+    data_tables = [t for t in (*extraction_tables, provenance_table(assessment), units_table(assessment),
                                metadata_table(assessment)) if t is not None]
     data_paragraphs = []
     if not assessment.extraction:

@@ -113,4 +113,21 @@ def extraction_table(assessment: Assessment) -> Table | None:
                       "hold was recorded. Velocity: shortening positive.")
 
 
-__all__ = ["extraction_figures", "extraction_table"]
+def evidence_table(assessment: Assessment) -> Table | None:
+    """How each trial's protocol was decided (the evidence) and its warnings (None without extraction)."""
+    from pathlib import PurePath
+
+    if not assessment.extraction:
+        return None
+    rows = [(f"{PurePath(p.source).stem} #{p.trial}", p.protocol, p.evidence or p.detection,
+             "; ".join(p.warnings) or "—") for p in assessment.extraction]
+    return Table("table-evidence", "How each trial's protocol was decided", ("File #trial", "Protocol", "Evidence",
+                                                                            "Warnings"),
+                 tuple(rows), widths=(1.6, 1.1, 4.0, 3.0),
+                 note="Evidence, in order of precedence: the protocol given or the rig profile; the recording's "
+                      "protocol metadata (the DMC protocol array, a protocol field in the file's header); the "
+                      "signals. Twitches and tetani give their peak, or their plateau when they reach one, minus "
+                      "the pre-stimulus baseline.")
+
+
+__all__ = ["evidence_table", "extraction_figures", "extraction_table"]

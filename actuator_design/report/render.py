@@ -100,11 +100,11 @@ def render_report(assessment: Assessment, meta: ReportMeta, formats: Iterable[st
         ``{"html": bytes, "pdf": bytes}`` for the requested formats.
     """
     from actuator_design.report import figures
-    from actuator_design.report.extraction import extraction_figures, extraction_table
+    from actuator_design.report.extraction import evidence_table, extraction_figures, extraction_table
 
     main_figures = (figures.force_length_figure(assessment), figures.force_velocity_figure(assessment))
     content = build_content(assessment, main_figures, extraction_figures(assessment),
-                            extraction_table(assessment), meta)
+                            tuple(t for t in (extraction_table(assessment), evidence_table(assessment)) if t), meta)
     out = {}
     for fmt in formats:
         if fmt == "html":

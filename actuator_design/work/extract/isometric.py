@@ -79,9 +79,24 @@ def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
     return out
 
 
+def _window_warnings(t, force, i0, i1) -> tuple[dict, list[str]]:
+    """Tolerance and warnings of an explicit window: noise or drift beyond the plateau band."""
+    sigma = noise_level(force[i0:i1])
+    level = float(np.mean(force[i0:i1]))
+    tol = plateau_tolerance(level, sigma)
+    spread = float(np.std(force[i0:i1], ddof=1)) if i1 - i0 > 1 else 0.0
+    change = drift(t[i0:i1], force[i0:i1])
+    warnings = []
+    if abs(change) > tol or spread > tol:
+        warnings.append(f"the force is not steady over the window {t[i0]:.4g}–{t[i1 - 1]:.4g} s: it drifts by "
+                        f"{change:.3g} N with a spread of {spread:.3g} N (band ±{tol:.3g} N); the point is the "
+                        "window mean")
+    return {"tolerance_n": tol, "sensor_noise_n": sigma}, warnings
+
+
 def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
-                      min_window_s: float = MIN_WINDOW_S) -> BenchPoint:
-    """One isometric point from one trial (role decided later by :func:`assign_roles`).
+                      min_window_s: float = MIN_WINDOW_S, baseline_n: float | None = None) -> BenchPoint:
+    """One isometric point from one hold or explicit window (role decided later by :func:`assign_roles`).
 
     Parameters
     ----------
@@ -92,26 +107,28 @@ def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activat
     source : str
     activation_unit : str, optional
     min_window_s : float
+        Shortest plateau of a detected (not explicit) window [s].
+    baseline_n : float, optional
+        Pre-stimulus force [N] of the stimulated trial an explicit window lies in; subtracted later.
 
     Returns
     -------
     BenchPoint
-        ``force_n`` is the total (measured) force until passive subtraction.
+        ``force_n`` is the total (measured) force until passive subtraction. An explicit window is
+        used as given: its mean, with a warning when its noise or drift exceed the plateau band.
 
     Raises
     ------
     ValidationError
-        A twitch (no plateau), a length that moves, or a trial that never reaches a steady force.
+        A detected hold whose length moves, or one that never reaches a steady force.
     """
     label = str(trial.trial)
-    if trial.is_twitch and not trial.explicit:
-        raise ValidationError(f"trial {label} is a twitch ({trial.action} at {data['time'][trial.active_start - trial.start]:.4g} s): "
-                              "it has no force plateau, so it gives no isometric point; record a tetanus "
-                              "(Stimulus-Tetanus) or give --window T0:T1 over a steady part", source=source)
     t, force, length = data["time"], data["force"], data["length"]
     a, b = trial.active_start - trial.start, trial.active_stop - trial.start
+    warnings = []
     if trial.explicit:
-        i0, i1, extra = a, b, {"tolerance_n": None, "sensor_noise_n": noise_level(force[a:b])}
+        i0, i1 = a, b
+        extra, warnings = _window_warnings(t, force, i0, i1)
     else:
         i0, i1, extra = steady_window(t[a:b], force[a:b], rate_hz, min_window_s=min_window_s, label=label,
                                       source=source)
@@ -124,16 +141,13 @@ def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activat
     total = float(np.mean(force[i0:i1]))
     activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
     diagnostics = window_diagnostics(t, force, length, i0, i1, extra)
-    baseline = None
-    if a >= 5 and trial.detection in ("stim channel", "protocol array"):
-        baseline = float(np.median(force[:a]))
-        diagnostics["baseline_force_n"] = baseline
+    if baseline_n is not None:
+        diagnostics["baseline_force_n"] = baseline_n
     return BenchPoint(protocol="isometric", role="active", source=source, trial=trial.trial,
                       window_s=(float(t[i0]), float(t[i1 - 1])), length_m=mean_length, force_n=total,
                       velocity_m_s=0.0, activation=activation, activation_unit=activation_unit,
-                      total_force_n=total, passive_force_n=None,
-                      detection=trial.description,
-                      diagnostics=diagnostics)
+                      total_force_n=total, passive_force_n=None, detection=trial.description,
+                      diagnostics=diagnostics, warnings=tuple(warnings))
 
 
 def assign_roles(points: list[BenchPoint], passive_fraction: float) -> list[BenchPoint]:

@@ -1,25 +1,41 @@
 """The whole extraction chain: rig files -> tidy tables -> trials -> steady-state points.
 
-:func:`points_from_rigs` is the entry point the ``extract`` and ``fit`` commands and the report use;
-:func:`points_from_table` does the same for a tidy table already in memory. In ``"auto"`` mode each
-trial's protocol is decided from its data: a length that stays within 0.5 % is isometric; otherwise,
-over the moving phase, the share of samples with velocity within 5 % of its median (a ramp) is
-compared with the share with force within 2 % of its median (a constant-force release).
+:func:`extract_rigs` (and :func:`points_from_rigs`, its points only) is the entry point of the
+``extract`` and ``fit`` commands and the report; :func:`extract_table` / :func:`points_from_table` do
+the same for a tidy table already in memory.
+
+Each trial's protocol is decided from evidence, in this order, and the evidence is kept on its point:
+
+1. the protocol given (``protocol=``), or the rig profile's ``protocol``;
+2. the recording's protocol metadata: the Aurora DMC protocol array (:mod:`.protocol`: a stimulus with
+   no commanded motion is isometric, one during a ``Sine Wave`` a work loop, during a ``Ramp``
+   isovelocity), or a header field naming the protocol (a TDMS ``protocol`` property, a Bluehill
+   ``Test type``);
+3. the signals (:func:`classify`): a length that stays within 0.5 % is isometric; a length that
+   oscillates is a work loop; otherwise, over the moving phase, the share of samples with velocity
+   within 5 % of its median (a ramp) is compared with the share with force within 2 % of its median
+   (a constant-force release).
+
+Before the signals are read, a re-stretch ramp after a release (:mod:`.motion`) is cut off the trial.
+Work-loop trials give no steady-state point: they are listed as skipped with the advice to analyse
+them with ``actuator-design workloop``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from actuator_design.domain.points import PROTOCOLS, BenchPoint
+from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, SkippedTrial
 from actuator_design.errors import UsageError, ValidationError
-from actuator_design.work.extract import isometric, isotonic, isovelocity
+from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, stimulated
+from actuator_design.work.extract.protocol import metadata_protocol
 from actuator_design.work.extract.signals import derivative, smooth
 from actuator_design.work.extract.trials import find_trials
 
 PROTOCOL_CHOICES = ("auto",) + PROTOCOLS
+WORK_LOOP = "work loop"
 
 
 @dataclass(frozen=True)
@@ -29,19 +45,22 @@ class ExtractSettings:
     Attributes
     ----------
     min_plateau_s : float
-        Shortest isometric plateau [s].
+        Shortest isometric plateau of a hold [s].
     isotonic_window_s : float
         Longest constant-force window of a release [s].
     passive_fraction : float
         An isometric hold whose activation is at most this fraction of the largest is passive.
     at_length_m : float or None
         Length [m] at which ramps are evaluated (None: each ramp's mid-length).
+    strict : bool
+        Refuse (ValidationError) a point that would carry a warning, instead of keeping it.
     """
 
     min_plateau_s: float = isometric.MIN_WINDOW_S
     isotonic_window_s: float = isotonic.WINDOW_S
     passive_fraction: float = 0.05
     at_length_m: float | None = None
+    strict: bool = False
 
 
 def _rate(table, time: np.ndarray, source) -> float:
@@ -56,23 +75,104 @@ def _rate(table, time: np.ndarray, source) -> float:
     return float(1.0 / np.median(dt))
 
 
-def classify(data: dict, rate_hz: float) -> str:
-    """``"isometric"``, ``"isotonic"`` or ``"isovelocity"`` from one trial's length and force."""
+def classify(data: dict, rate_hz: float) -> tuple[str, str]:
+    """Protocol of one trial from its length and force signals, and the evidence (rules in the module doc).
+
+    Returns
+    -------
+    (str, str)
+        ``"isometric"``, ``"isotonic"``, ``"isovelocity"`` or ``"work loop"``, and why.
+    """
     length = smooth(data["length"], rate_hz)
     span = float(np.percentile(length, 99) - np.percentile(length, 1))
-    if span <= isometric.ISOMETRIC_LENGTH_FRACTION * abs(float(np.median(length))):
-        return "isometric"
+    middle = abs(float(np.median(length)))
+    if span <= isometric.ISOMETRIC_LENGTH_FRACTION * middle:
+        return "isometric", f"signals: length stays within {span * 1e3:.3g} mm (0.5 % of {middle * 1e3:.4g} mm)"
+    moves = motion.strokes(data["length"], rate_hz)
+    if motion.is_work_loop(moves):
+        return WORK_LOOP, motion.describe_work_loop(moves, data["length"])
     v = -derivative(data["length"], rate_hz)
     moving = np.abs(v) > max(isotonic.MIN_VELOCITY_M_S, 0.2 * float(np.max(np.abs(v))))
     vm, fm = v[moving], smooth(data["force"], rate_hz)[moving]
     steady_v = float(np.mean(np.abs(vm - np.median(vm)) <= 0.05 * abs(np.median(vm))))
     steady_f = float(np.mean(np.abs(fm - np.median(fm)) <= 0.02 * abs(np.median(fm))))
-    return "isovelocity" if steady_v > steady_f else "isotonic"
+    kind = "isovelocity" if steady_v > steady_f else "isotonic"
+    return kind, (f"signals: while moving, {steady_v:.0%} of samples at constant velocity, {steady_f:.0%} at "
+                  f"constant force")
 
 
-def points_from_table(table, *, protocol: str = "auto", window=None, settings: ExtractSettings | None = None,
-                      source: str | None = None) -> tuple[BenchPoint, ...]:
-    """Steady-state points of one tidy bench table.
+def _cut_restretch(data: dict, trial, rate_hz: float) -> tuple[dict, str | None]:
+    """The trial's data without a re-stretch ramp after its release, and a note when one was cut."""
+    if "length" not in data or trial.explicit:
+        return data, None
+    moves = motion.strokes(data["length"], rate_hz)
+    cut = motion.restretch_start(moves, after=trial.active_start - trial.start)
+    if cut is None or motion.is_work_loop(moves):
+        return data, None
+    t = data["time"]
+    note = f"re-stretch ramp from {t[cut]:.4g} s to the trial's end excluded"
+    return {c: a[:cut] for c, a in data.items()}, note
+
+
+def _decide(trial, data, rate_hz, protocol, fallback) -> tuple[str, str, dict]:
+    """The trial's protocol, its evidence and the data to extract from (order of the module doc).
+
+    A re-stretch ramp is cut off before the signals are read, and off releases and ramps.
+    """
+    if protocol != "auto":
+        kind, evidence = protocol, f"protocol '{protocol}' given"
+    elif trial.hint:
+        kind, evidence = trial.hint, trial.evidence
+    elif fallback is not None:
+        kind, evidence = fallback
+    else:
+        kind, evidence = classify(data, rate_hz)
+        if kind in ("isotonic", "isovelocity"):
+            data, cut = _cut_restretch(data, trial, rate_hz)
+            if cut:
+                kind, evidence = classify(data, rate_hz)
+                return kind, f"{evidence}; {cut}", data
+        return kind, evidence, data
+    if kind in ("isotonic", "isovelocity"):
+        data, cut = _cut_restretch(data, trial, rate_hz)
+        if cut:
+            evidence = f"{evidence}; {cut}"
+    return kind, evidence, data
+
+
+def _context(trial, auto_trials):
+    """For an explicit window: the detected trial it lies in (its protocol evidence and baseline)."""
+    for other in auto_trials:
+        if other.start <= trial.start < other.stop:
+            return other
+    return None
+
+
+def _one_point(kind, evidence, data, trial, rate, table, settings, source, unit, context):
+    """The point of one trial, with its evidence (dispatch to the extractor of ``kind``)."""
+    if kind == "isometric" and trial.stimulus is not None or (
+            kind == "isometric" and not trial.explicit and trial.detection == "stim channel"):
+        return stimulated.extract_stimulated(data, trial, rate, source=source, activation_unit=unit,
+                                             evidence=evidence)
+    if kind == "isometric":
+        baseline = None
+        if trial.explicit and context is not None and context.active_start - context.start >= 5 \
+                and trial.start >= context.active_start and context.detection != "trial column":
+            baseline = float(np.median(table["force"].to_numpy(dtype=float)[context.start:context.active_start]))
+        point = isometric.extract_isometric(data, trial, rate, source=source, activation_unit=unit,
+                                            min_window_s=settings.min_plateau_s, baseline_n=baseline)
+    elif kind == "isotonic":
+        point = isotonic.extract_isotonic(data, trial, rate, source=source, activation_unit=unit,
+                                          window_s=settings.isotonic_window_s)
+    else:
+        point = isovelocity.extract_isovelocity(data, trial, rate, source=source, activation_unit=unit,
+                                                at_length=settings.at_length_m)
+    return replace(point, evidence=evidence)
+
+
+def extract_table(table, *, protocol: str = "auto", window=None, settings: ExtractSettings | None = None,
+                  source: str | None = None, profile_protocol: str | None = None) -> Extraction:
+    """Steady-state points of one tidy bench table, and the trials that gave none.
 
     Parameters
     ----------
@@ -85,19 +185,22 @@ def points_from_table(table, *, protocol: str = "auto", window=None, settings: E
     settings : ExtractSettings, optional
     source : str, optional
         File name recorded in each point and named in messages.
+    profile_protocol : str, optional
+        The rig profile's protocol (used in ``"auto"`` mode before the recording's metadata).
 
     Returns
     -------
-    tuple of BenchPoint
-        In trial order; isometric points carry passive-subtracted force where unactivated data exist.
+    Extraction
+        Points in trial order (isometric points passive-subtracted where unactivated data exist) and
+        the skipped (work-loop) trials.
 
     Raises
     ------
     UsageError
         Unknown protocol.
     ValidationError
-        Missing columns, no trials, a window outside the data, or a trial without a steady state
-        (the message names the trial).
+        Missing columns, no trials, a window outside the data, a trial without a steady state (the
+        message names the trial), a warning under ``settings.strict``, or only work-loop trials.
     """
     if protocol not in PROTOCOL_CHOICES:
         raise UsageError(f"unknown protocol '{protocol}'; choose one of {', '.join(PROTOCOL_CHOICES)}")
@@ -112,33 +215,51 @@ def points_from_table(table, *, protocol: str = "auto", window=None, settings: E
                                    and all(isinstance(w, (int, float)) for w in window)):
         window = [window]
     trials = find_trials(table, windows=window, source=source)
+    auto_trials = _auto_trials(table, source) if window else []
+    fallback = (profile_protocol, f"rig profile: protocol = '{profile_protocol}'") if profile_protocol \
+        else metadata_protocol(meta.get("header"))
     time = table["time"].to_numpy(dtype=float)
     rate = _rate(table, time, source)
-    columns = [c for c in ("time", "length", "force", "activation") if c in table]
-    arrays = {c: table[c].to_numpy(dtype=float) for c in columns}
-    activation_unit = meta.get("activation_unit") if "activation" in table else None
-    iso, others = [], []
+    arrays = {c: table[c].to_numpy(dtype=float) for c in ("time", "length", "force", "activation") if c in table}
+    unit = meta.get("activation_unit") if "activation" in table else None
+    iso, others, skipped = [], [], []
     for trial in trials:
+        context = _context(trial, auto_trials) if trial.explicit else None
+        if context is not None and context.hint:
+            trial = replace(trial, hint=context.hint, evidence=f"window inside trial {context.trial}; {context.evidence}")
         data = {c: a[trial.start:trial.stop] for c, a in arrays.items()}
-        kind = protocol if protocol != "auto" else classify(data, rate)
-        if kind == "isometric":
-            iso.append(isometric.extract_isometric(data, trial, rate, source=source, activation_unit=activation_unit,
-                                                   min_window_s=settings.min_plateau_s))
-        elif kind == "isotonic":
-            others.append(isotonic.extract_isotonic(data, trial, rate, source=source,
-                                                    activation_unit=activation_unit,
-                                                    window_s=settings.isotonic_window_s))
-        else:
-            others.append(isovelocity.extract_isovelocity(data, trial, rate, source=source,
-                                                          activation_unit=activation_unit,
-                                                          at_length=settings.at_length_m))
+        kind, evidence, data = _decide(trial, data, rate, protocol, fallback)
+        if kind == WORK_LOOP:
+            skipped.append(SkippedTrial(source, trial.trial, WORK_LOOP, evidence,
+                                        f"trial {trial.trial} is a work-loop trial ({evidence}); a work loop gives "
+                                        "no steady-state point: analyse it with `actuator-design workloop`"))
+            continue
+        point = _one_point(kind, evidence, data, trial, rate, table, settings, source, unit, context)
+        if point.warnings and settings.strict:
+            raise ValidationError(f"trial {trial.trial} refused under strict: {point.warnings[0]}", source=source)
+        (iso if point.protocol == "isometric" else others).append(point)
+    if not iso and not others and skipped:
+        raise ValidationError(skipped[0].reason, source=source)
     iso = isometric.subtract_passive(isometric.assign_roles(iso, settings.passive_fraction))
     index = {t.trial: k for k, t in enumerate(trials)}
-    return tuple(sorted(iso + others, key=lambda p: index[p.trial]))
+    return Extraction(tuple(sorted(iso + others, key=lambda p: index[p.trial])), tuple(skipped))
 
 
-def points_from_rigs(paths, *, protocol: str = "auto", window=None, format=None, mapping=None, profile=None,
-                     settings: ExtractSettings | None = None) -> tuple[BenchPoint, ...]:
+def _auto_trials(table, source):
+    """The trials detection finds without windows (empty when it finds none)."""
+    try:
+        return find_trials(table, source=source)
+    except ValidationError:
+        return []
+
+
+def points_from_table(table, **options) -> tuple[BenchPoint, ...]:
+    """The points of :func:`extract_table` (same parameters)."""
+    return extract_table(table, **options).points
+
+
+def extract_rigs(paths, *, protocol: str = "auto", window=None, format=None, mapping=None, profile=None,
+                 settings: ExtractSettings | None = None) -> Extraction:
     """Read rig files and extract their steady-state points (each file on its own).
 
     Parameters
@@ -146,27 +267,37 @@ def points_from_rigs(paths, *, protocol: str = "auto", window=None, format=None,
     paths : path-like or sequence of path-like
         Rig files in any format :func:`actuator_design.work.rigs.read_bench` reads.
     protocol, window, settings
-        See :func:`points_from_table`.
+        See :func:`extract_table`.
     format, mapping, profile
-        See :func:`actuator_design.work.rigs.read_bench`.
+        See :func:`actuator_design.work.rigs.read_bench`; the profile's ``protocol`` is used in
+        ``"auto"`` mode.
 
     Returns
     -------
-    tuple of BenchPoint
-        The points of every file, in file then trial order.
+    Extraction
+        The points of every file, in file then trial order, and the skipped trials.
     """
     import os
 
     from actuator_design.work.rigs import read_bench
+    from actuator_design.work.rigs.mapping import coerce_profile
 
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
-    points: list[BenchPoint] = []
+    profile_protocol = coerce_profile(profile).protocol if profile is not None else None
+    points, skipped = [], []
     for path in paths:
         table = read_bench(path, format=format, mapping=mapping, profile=profile)
-        points.extend(points_from_table(table, protocol=protocol, window=window, settings=settings,
-                                        source=os.fspath(path)))
-    return tuple(points)
+        found = extract_table(table, protocol=protocol, window=window, settings=settings, source=os.fspath(path),
+                              profile_protocol=profile_protocol)
+        points.extend(found.points)
+        skipped.extend(found.skipped)
+    return Extraction(tuple(points), tuple(skipped))
+
+
+def points_from_rigs(paths, **options) -> tuple[BenchPoint, ...]:
+    """The points of :func:`extract_rigs` (same parameters)."""
+    return extract_rigs(paths, **options).points
 
 
 def points_frame(points):

@@ -6,10 +6,10 @@ over which the muscle is driven (the whole trial for ``trial`` ids and explicit 
 interval for stim- or protocol-found trials). Extractors look for their steady window inside the active
 segment; the samples before it (when there are any) are the trial's unactivated baseline.
 
-Aurora protocol array (DESIGN.md §3): each step's ``wait_s`` is waited *before* the step, so a step
-starts at the sum of the waits up to and including its own. Stimulus parameters are read as
-``offset [s], pulse width [ms], frequency [Hz], duration [s]`` (``Stimulus-Twitch``: offset and pulse
-width only, as in ``Stimulus-Twitch .1,.2`` whose pulse the sample file shows at 0.1 s).
+Aurora protocol array: its timeline (:mod:`.protocol`) gives one trial per stimulus, or per sine wave
+for a work loop, and each trial carries the protocol the array commands (``hint``) with the step it
+rests on (``evidence``): a stimulus with no commanded motion is isometric, one during a ``Sine Wave``
+a work loop, during a ``Ramp`` isovelocity, during a force step isotonic.
 """
 
 from __future__ import annotations
@@ -19,11 +19,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from actuator_design.errors import ValidationError
+from actuator_design.work.extract.protocol import STIMULUS_KINDS, protocol_events
 from actuator_design.work.extract.signals import runs
 
 #: Pulses of the stim channel closer than this [s] belong to one stimulus train (a tetanus).
 STIM_MERGE_GAP_S = 0.1
-_STIMULUS_ACTIONS = ("stimulus-tetanus", "stimulus-train", "stimulus-twitch")
 
 
 @dataclass(frozen=True)
@@ -44,6 +44,11 @@ class Trial:
         Protocol action (``"Stimulus-Tetanus"``) when found from the protocol array.
     explicit : bool
         True when the window was given by the user: it is used as is, without steady-state detection.
+    hint : str or None
+        The protocol the recording's metadata commands for this trial (``"isometric"``,
+        ``"isotonic"``, ``"isovelocity"``, ``"work loop"``); None when it says nothing.
+    evidence : str
+        What ``hint`` rests on (the protocol step and its values, or the metadata field).
     """
 
     trial: object
@@ -54,6 +59,8 @@ class Trial:
     detection: str
     action: str | None = None
     explicit: bool = False
+    hint: str | None = None
+    evidence: str = ""
 
     @property
     def description(self) -> str:
@@ -61,8 +68,9 @@ class Trial:
         return "explicit window" if self.explicit else f"{self.detection}; steady window detected"
 
     @property
-    def is_twitch(self) -> bool:
-        return bool(self.action) and self.action.lower() == "stimulus-twitch"
+    def stimulus(self) -> str | None:
+        """``"twitch"``, ``"tetanus"`` or ``"train"`` when the protocol array stimulates this trial."""
+        return STIMULUS_KINDS.get((self.action or "").lower())
 
 
 def parse_window(text: str) -> tuple[float, float]:
@@ -85,26 +93,33 @@ def parse_window(text: str) -> tuple[float, float]:
     return t0, t1
 
 
-def _stimulus_steps(protocol) -> list[tuple[float, float, str]]:
-    """(onset [s], end [s], action) of each stimulus step of an Aurora protocol array."""
-    steps, clock = [], 0.0
-    for step in protocol or ():
-        wait = step.get("wait_s")
-        clock += float(wait) if wait is not None and np.isfinite(wait) else 0.0
-        action = str(step.get("action") or "")
-        if action.lower() not in _STIMULUS_ACTIONS:
+def _protocol_trials(events) -> list[tuple[float, float, str, str | None, str]]:
+    """(start [s], end [s], action, protocol hint, evidence) of each trial the protocol commands.
+
+    A stimulus during a sine wave makes one work-loop trial spanning the sine wave (a sine wave without
+    a stimulus is a passive work loop); a stimulus during a length ramp is an isovelocity trial, during
+    a force step an isotonic one; a stimulus alone, with no commanded motion, is isometric.
+    """
+    motions = [e for e in events if not e.is_stimulus and e.end_s > e.start_s]
+    stimuli = [e for e in events if e.is_stimulus]
+    out, used = [], set()
+    for stim in stimuli:
+        motion = next((m for m in motions if m.start_s <= stim.end_s and stim.start_s <= m.end_s), None)
+        if motion is None:
+            out.append((stim.start_s, stim.end_s, stim.action, "isometric",
+                        f"protocol array: {stim.describe()}, no commanded length change"))
             continue
-        values = list(step.get("parameter_values") or [])
-        offset = values[0] if values else 0.0
-        if action.lower() == "stimulus-twitch":
-            width = (values[1] if len(values) > 1 else 1.0) * 1e-3
-            steps.append((clock + offset, clock + offset + width, action))
-        else:
-            duration = values[3] if len(values) > 3 else None
-            if duration is None or not duration > 0:
-                continue
-            steps.append((clock + offset, clock + offset + duration, action))
-    return steps
+        hint = {"sine wave": "work loop", "length ramp": "isovelocity", "force step": "isotonic"}.get(motion.kind)
+        if id(motion) in used:
+            continue
+        used.add(id(motion))
+        start, end = (motion.start_s, motion.end_s) if hint == "work loop" else (stim.start_s, stim.end_s)
+        out.append((start, end, stim.action, hint, f"protocol array: {motion.describe()} during {stim.describe()}"))
+    for motion in motions:
+        if motion.kind == "sine wave" and id(motion) not in used:
+            out.append((motion.start_s, motion.end_s, motion.action, "work loop",
+                        f"protocol array: {motion.describe()}, unstimulated"))
+    return sorted(out)
 
 
 def _index(time: np.ndarray, t: float) -> int:
@@ -162,6 +177,21 @@ def _from_stim(time, stim) -> list[Trial]:
             for k, (a, b) in enumerate(merged)]
 
 
+def _from_protocol(time, steps, source) -> list[Trial]:
+    trials = []
+    onsets = [_index(time, s[0]) for s in steps]
+    bounds = [0] + [(_index(time, steps[k][1]) + onsets[k + 1]) // 2 for k in range(len(steps) - 1)] + [len(time)]
+    for k, (t_on, t_off, action, hint, evidence) in enumerate(steps):
+        a = onsets[k]
+        if a >= len(time):
+            raise ValidationError(f"protocol step {k + 1} ({action} at {t_on:g} s) starts after the data end "
+                                  f"({time[-1]:g} s); the recording is truncated", source=source)
+        b = max(int(np.searchsorted(time, t_off, side="right")), a + 1)
+        trials.append(Trial(f"protocol {k + 1}", bounds[k], bounds[k + 1], a, min(b, len(time)), "protocol array",
+                            action=action, hint=hint, evidence=evidence))
+    return trials
+
+
 def find_trials(table, *, windows=None, source=None) -> list[Trial]:
     """Trials of a tidy table.
 
@@ -202,21 +232,9 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
             trials.append(Trial(int(trial_ids[a]), int(a), int(b), int(a), int(b), "trial column"))
         return trials
     meta = table.attrs.get("actuator_design") or {}
-    steps = _stimulus_steps(meta.get("protocol"))
+    steps = _protocol_trials(protocol_events(meta.get("protocol")))
     if steps:
-        trials = []
-        onsets = [_index(time, s[0]) for s in steps]
-        bounds = [0] + [(_index(time, steps[k][1]) + onsets[k + 1]) // 2 for k in range(len(steps) - 1)] \
-            + [len(time)]
-        for k, (t_on, t_off, action) in enumerate(steps):
-            a = _index(time, t_on)
-            b = max(int(np.searchsorted(time, t_off, side="right")), a + 1)
-            if a >= len(time):
-                raise ValidationError(f"protocol step {k + 1} ({action} at {t_on:g} s) starts after the data end "
-                                      f"({time[-1]:g} s); the recording is truncated", source=source)
-            trials.append(Trial(f"protocol {k + 1}", bounds[k], bounds[k + 1], a, min(b, len(time)),
-                                "protocol array", action=action))
-        return trials
+        return _from_protocol(time, steps, source)
     if "stim" in table and float(np.max(table["stim"].to_numpy())) > 0:
         return _from_stim(time, table["stim"].to_numpy(dtype=float))
     raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step and "

@@ -92,6 +92,7 @@ class RigProfile(BaseModel):
     sample_rate_hz: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
     sheet: Annotated[str, Field(min_length=1)] | None = None
     shortening_velocity: Literal["positive", "negative"] = "positive"
+    protocol: Literal["isometric", "isotonic", "isovelocity", "work loop"] | None = None
     columns: dict[TidyColumn, ColumnSpec] = Field(default_factory=dict)
 
     @field_validator("format")
