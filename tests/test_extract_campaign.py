@@ -19,13 +19,13 @@ VARIANTS = ("bare", "damped")
 #: the force differ from the load by m*a while a bare muscle speeds up as it shortens (its flow demand
 #: G(L) v falls with G; up to ~4 % of velocity at the lightest loads); the damped muscle's velocity
 #: settles within 1 %. The force equals load + offset within LOAD_TOL_N; the bare muscle's lightest
-#: release is taken 6 ms after the release, its force still 3.4 N (0.9 % F0) above the load as the
-#: release transient settles. A fast bare release may settle to a constant force late, up to 35 mm
+#: release accelerates at about 45 m/s^2 through its whole shortening phase, so the load cell reads the
+#: load plus m*a, 4.2 N (1.1 % F0) above it. A fast bare release may settle to a constant force late, up to 35 mm
 #: below the release length.
 ISOMETRIC_FORCE_TOL_N = 0.3
 LENGTH_TOL_M = 1e-4
 VELOCITY_REL_TOL = {"bare": 0.05, "damped": 0.01}
-LOAD_TOL_N = {"bare": 4.0, "damped": 2.0}
+LOAD_TOL_N = {"bare": 4.5, "damped": 2.0}
 RELEASE_SHORTENING_M = {"bare": 0.035, "damped": 0.01}
 FV_CURVE_TOL = {"bare": 0.015, "damped": 0.01}
 
@@ -125,7 +125,10 @@ def test_chain_recovers_the_force_length_law(campaign, truth, variant):
 
 
 def _hill(h, v):
-    return (h.f0_n + h.a_n) * h.b_m_s / (np.asarray(v) + h.b_m_s) - h.a_n
+    """Eq (2) as (F0 b - a V)/(V + b): equal to (F0 + a) b/(V + b) - a, without its cancellation when a
+    and b run off towards the linear limit."""
+    v = np.asarray(v)
+    return (h.f0_n * h.b_m_s - h.a_n * v) / (v + h.b_m_s)
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
@@ -196,13 +199,14 @@ def _true_samples(truth, variant, campaign):
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_chain_scores_the_measured_force_velocity_curve(assessed, campaign, truth, variant):
     """Both variants are judged on their measured samples, which match the generator's true points
-    (normalized the same way) within 0.02 F0 at the same V/VLo (0.03 V/VLo)."""
+    (normalized the same way) within 0.02 F0 at the same V/VLo (0.035 V/VLo: VLo is extrapolated through
+    the two fastest releases, whose measured tension exceeds the load by the lever's m*a)."""
     a = assessed[variant]
     samples = a.candidate.force_velocity_samples
     assert samples is not None and samples.x[0] == 0.0 and samples.f[0] == 1.0
     assert samples.x.size == 1 + len(truth["campaign"]["loads_n"])
     x_true, f_true = _true_samples(truth, variant, campaign)
-    assert np.max(np.abs(samples.x - x_true)) < 0.03
+    assert np.max(np.abs(samples.x - x_true)) < 0.035
     assert np.max(np.abs(samples.f - f_true)) < 0.02
     assert _excursion(a).passed is not None          # assessed for both, whatever the fit did
     fv_points = a.points_of("force_velocity")

@@ -2,13 +2,26 @@
 
 The muscle is held isometric, then released against a constant load. Shortening velocity is
 ``v = -dL/dt`` from a Savitzky–Golay derivative (:func:`scipy.signal.savgol_filter`). The derivative and
-the force smoothing span only ``SPAN_S`` (a release lasts tens of milliseconds). The release is the
-first sustained run of ``v`` above a threshold (5 times the velocity noise of the hold, and at least
-1 mm/s). The constant-force phase starts where the smoothed force has settled within
-``max(4 sigma, 2 % |F|)`` of the load level (the median force while shortening, after the
-first ``SPAN_S``) and lasts at most ``window_s``; velocity, force and length are averaged over it. A McKibben's static force falls as
-it shortens, so its velocity keeps changing slowly: the window is short and the point records the
-mean length at which the velocity was taken, with the velocity drift over the window.
+the force smoothing span only ``SPAN_S`` (a release lasts tens of milliseconds).
+
+- **Release**: the first sustained run of ``v`` above a threshold (5 times the velocity noise of the
+  hold, and at least 1 mm/s).
+- **Shortening phase**: inside that run, from the first to the last sample faster than
+  ``FAST_FRACTION`` of the run's fastest shortening; it ends where shortening ends (the muscle
+  reaching the length where it carries the load, or a stop), not where the velocity first dips into
+  the noise, and half a smoothing window is kept off its end (the derivative is biased there).
+- **Constant-force window**: the first run before the end of the shortening phase where the smoothed
+  force stays within ``max(4 sigma, 2 % |F|)`` of the load level (the median force from ``SPAN_S``
+  after the release to the end of the shortening phase), at most ``window_s`` long; velocity, force and length are averaged over it.
+  A velocity that drifts by more than ``MAX_VELOCITY_DRIFT`` of its mean over the window is a warning.
+- **Hold force** (``isometric_force_n``): the mean over the steady window *just before* the release:
+  walking back from ``GUARD_S`` before the release while the smoothed force stays within the plateau
+  band of its level there and the length does not move, for at most ``HOLD_S``. It never reaches into
+  a previous trial (its re-stretch ramp or its shortened tail moves the length or the force).
+
+A McKibben's static force falls as it shortens, so its velocity keeps changing slowly: the window is
+short and the point records the mean length at which the velocity was taken, with the velocity drift
+over the window.
 """
 
 from __future__ import annotations
@@ -17,7 +30,8 @@ import numpy as np
 
 from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
-from actuator_design.work.extract.signals import derivative, drift, noise_level, runs, smooth
+from actuator_design.work.extract.isometric import plateau_tolerance
+from actuator_design.work.extract.signals import derivative, drift, noise_level, runs, savgol_window, smooth
 
 #: Longest constant-force window [s] (velocity changes with length during a release).
 WINDOW_S = 0.03
@@ -27,6 +41,12 @@ MIN_WINDOW_S = 0.008
 SPAN_S = 0.011
 #: Slowest shortening taken as motion [m/s].
 MIN_VELOCITY_M_S = 1e-3
+#: The shortening phase is where the velocity exceeds this fraction of the release's fastest.
+FAST_FRACTION = 0.5
+#: The hold window ends this long before the release [s] and lasts at most HOLD_S [s].
+GUARD_S, HOLD_S = 0.02, 0.2
+#: A velocity drifting by more than this fraction of its mean over the window is a warning.
+MAX_VELOCITY_DRIFT = 0.1
 
 
 def release_index(v: np.ndarray, rate_hz: float, label: str, source) -> tuple[int, int, float]:
@@ -41,9 +61,47 @@ def release_index(v: np.ndarray, rate_hz: float, label: str, source) -> tuple[in
     return moving[0][0], moving[0][1], threshold
 
 
+def shortening_phase(v: np.ndarray, r0: int, r1: int, rate_hz: float) -> tuple[int, int]:
+    """``[s0, s1)``: the fast part of the release run ``[r0, r1)``, its biased end trimmed."""
+    fast = np.flatnonzero(v[r0:r1] >= FAST_FRACTION * float(np.max(v[r0:r1]))) + r0
+    s0, s1 = int(fast[0]), int(fast[-1]) + 1
+    trim = savgol_window(len(v), rate_hz, SPAN_S) // 2
+    return s0, max(s1 - trim, s0 + min(5, s1 - s0))
+
+
+def hold_window(t, force, length, r0: int, rate_hz: float) -> tuple[int, int]:
+    """``[h0, h1)``: the steady isometric window just before the release at ``r0`` (module doc)."""
+    h1 = max(r0 - max(int(GUARD_S * rate_hz), 1), 1)
+    fs = smooth(force[:h1], rate_hz, SPAN_S) if h1 >= 5 else force[:h1]
+    tail = max(1, min(h1, int(0.02 * rate_hz)))
+    level = float(np.median(fs[h1 - tail:h1]))
+    tol = plateau_tolerance(level, noise_level(force[:h1]))
+    v = -derivative(length[:h1], rate_hz, SPAN_S) if h1 >= 5 else np.zeros(h1)
+    still = (np.abs(fs - level) <= tol) & (np.abs(v) <= max(MIN_VELOCITY_M_S, 5 * noise_level(v) + 1e-12))
+    moved = np.flatnonzero(~still[:h1])
+    h0 = int(moved[-1]) + 1 if moved.size else 0
+    return max(h0, h1 - int(HOLD_S * rate_hz), 0) if h1 - h0 >= 3 else max(h1 - 3, 0), h1
+
+
+def _constant_force_window(force, fs, r0, s1, rate_hz, window_s, min_window_s, label, source):
+    """First run ``[i0, i1)`` in ``[r0, s1)`` within the band of the load level (median while shortening)."""
+    skip = min(int(SPAN_S * rate_hz), (s1 - r0) // 2)
+    level = float(np.median(force[r0 + skip:s1]))
+    sigma = noise_level(force)
+    tol = max(4.0 * sigma, 0.02 * abs(level), 1e-12)
+    need = max(int(np.ceil(min_window_s * rate_hz)), 5)
+    settled = [(a + r0, b + r0) for a, b in runs(np.abs(fs[r0:s1] - level) <= tol) if b - a >= need]
+    if not settled:
+        raise ValidationError(f"trial {label} never reaches a constant force while shortening: the force "
+                              f"stays within ±{tol:.3g} N of {level:.4g} N for less than {min_window_s:g} s; "
+                              "check the load or give --window T0:T1", source=source)
+    i0 = settled[0][0]
+    return i0, min(settled[0][1], i0 + max(int(round(window_s * rate_hz)), need)), tol, sigma
+
+
 def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
                      window_s: float = WINDOW_S, min_window_s: float = MIN_WINDOW_S) -> BenchPoint:
-    """One (force, shortening velocity) point from one quick-release trial.
+    """One (force, shortening velocity) point from one quick-release trial (rules in the module doc).
 
     Parameters
     ----------
@@ -59,8 +117,9 @@ def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activati
     Returns
     -------
     BenchPoint
-        ``diagnostics`` holds the isometric force before the release (``isometric_force_n``), the
-        release time, the velocity drift and noise over the window.
+        ``diagnostics`` holds the isometric force before the release (``isometric_force_n``) and its
+        window (``hold_window_s``), the release time, the end of shortening, the velocity drift and
+        noise over the window; ``warnings`` a velocity drift beyond ``MAX_VELOCITY_DRIFT``.
 
     Raises
     ------
@@ -76,22 +135,12 @@ def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activati
         extra = {"release_s": None, "isometric_force_n": None}
     else:
         r0, r1, threshold = release_index(v, rate_hz, label, source)
-        guard = max(int(0.02 * rate_hz), 1)
-        hold = force[: max(r0 - guard, 1)]
-        skip = min(int(SPAN_S * rate_hz), (r1 - r0) // 2)
-        level = float(np.median(force[r0 + skip:r1]))
-        sigma = noise_level(force)
-        tol = max(4.0 * sigma, 0.02 * abs(level), 1e-12)
-        inside = np.abs(fs[r0:r1] - level) <= tol
-        need = max(int(np.ceil(min_window_s * rate_hz)), 5)
-        settled = [(a + r0, b + r0) for a, b in runs(inside) if b - a >= need]
-        if not settled:
-            raise ValidationError(f"trial {label} never reaches a constant force while shortening: the force "
-                                  f"stays within ±{tol:.3g} N of {level:.4g} N for less than {min_window_s:g} s; "
-                                  "check the load or give --window T0:T1", source=source)
-        i0 = settled[0][0]
-        i1 = min(settled[0][1], i0 + max(int(round(window_s * rate_hz)), need))
-        extra = {"release_s": float(t[r0]), "isometric_force_n": float(np.mean(hold)),
+        s0, s1 = shortening_phase(v, r0, r1, rate_hz)
+        i0, i1, tol, sigma = _constant_force_window(force, fs, r0, s1, rate_hz, window_s, min_window_s, label,
+                                                    source)
+        h0, h1 = hold_window(t, force, length, r0, rate_hz)
+        extra = {"release_s": float(t[r0]), "shortening_end_s": float(t[s1 - 1]),
+                 "isometric_force_n": float(np.mean(force[h0:h1])), "hold_window_s": [float(t[h0]), float(t[h1 - 1])],
                  "velocity_threshold_mm_s": threshold * 1e3, "tolerance_n": tol, "sensor_noise_n": sigma}
     f, vw = force[i0:i1], v[i0:i1]
     mean_v = float(np.mean(vw))
@@ -100,10 +149,14 @@ def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activati
                    "velocity_drift_mm_s": drift(t[i0:i1], vw) * 1e3,
                    "velocity_noise_mm_s": float(np.std(vw, ddof=1)) * 1e3,
                    "length_change_mm": float((length[i0] - length[i1 - 1]) * 1e3), **extra}
+    warnings = []
+    if abs(diagnostics["velocity_drift_mm_s"]) > MAX_VELOCITY_DRIFT * abs(mean_v) * 1e3:
+        warnings.append(f"the velocity drifts by {diagnostics['velocity_drift_mm_s']:.3g} mm/s over the window "
+                        f"(more than {MAX_VELOCITY_DRIFT:.0%} of its mean {mean_v * 1e3:.4g} mm/s): no steady "
+                        "shortening")
     activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
     return BenchPoint(protocol="isotonic", role="active", source=source, trial=trial.trial,
                       window_s=(float(t[i0]), float(t[i1 - 1])), length_m=float(np.mean(length[i0:i1])),
                       force_n=float(np.mean(f)), velocity_m_s=mean_v, activation=activation,
-                      activation_unit=activation_unit,
-                      detection=trial.description,
-                      diagnostics=diagnostics)
+                      activation_unit=activation_unit, detection=trial.description, diagnostics=diagnostics,
+                      warnings=tuple(warnings))

@@ -1,8 +1,10 @@
 """What a trial's length does: strokes of shortening and lengthening, re-stretch ramps, work loops.
 
-A *stroke* is a run of the smoothed shortening velocity ``v = -dL/dt`` whose magnitude exceeds
-``max(MIN_VELOCITY_M_S, STROKE_FRACTION * max|v|)``, lasting at least ``MIN_STROKE_S``; consecutive
-runs of one sign join. From the strokes:
+A *stroke* is a run of the smoothed shortening velocity ``v = -dL/dt`` moving one way faster than
+``max(MIN_VELOCITY_M_S, 5 sigma_v, STROKE_FRACTION * max(sign * v))`` (``sigma_v`` the robust spread
+of ``v``; the fraction is of the fastest motion *in that direction*, so a slow re-stretch after a fast
+release still counts), lasting at least ``MIN_STROKE_S``; consecutive runs of one sign join. From the
+strokes:
 
 - a **re-stretch** (reset) ramp is a lengthening stroke that follows a shortening stroke: the rig
   bringing the muscle back to its starting length after a quick release. It is not a measurement of
@@ -49,10 +51,11 @@ def strokes(length: np.ndarray, rate_hz: float) -> list[Stroke]:
     if len(length) < 7:
         return []
     v = -derivative(length, rate_hz, SPAN_S)
-    threshold = max(MIN_VELOCITY_M_S, STROKE_FRACTION * float(np.max(np.abs(v))))
+    sigma = 1.4826 * float(np.median(np.abs(v - np.median(v))))
     need = max(3, int(MIN_STROKE_S * rate_hz))
     found: list[Stroke] = []
     for sign in (1, -1):
+        threshold = max(MIN_VELOCITY_M_S, 5.0 * sigma, STROKE_FRACTION * float(np.max(sign * v)))
         for a, b in runs(sign * v > threshold):
             if b - a >= need:
                 found.append(Stroke(a, b, sign, float(np.max(np.abs(v[a:b])))))
