@@ -1,8 +1,8 @@
 """What a trial's length does: strokes of shortening and lengthening, re-stretch ramps, work loops.
 
 A *stroke* is a run of the smoothed shortening velocity ``v = -dL/dt`` moving one way faster than
-``max(MIN_VELOCITY_M_S, 5 sigma_v, STROKE_FRACTION * max(sign * v))`` (``sigma_v`` the robust spread
-of ``v``; the fraction is of the fastest motion *in that direction*, so a slow re-stretch after a fast
+``max(MIN_VELOCITY_M_S, 5 sigma_v, STROKE_FRACTION * max(sign * v))`` (``sigma_v`` the robust noise
+of ``v`` from its first differences; the fraction is of the fastest motion *in that direction*, so a slow re-stretch after a fast
 release still counts), lasting at least ``MIN_STROKE_S``; consecutive runs of one sign join. From the
 strokes:
 
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from actuator_design.work.extract.signals import derivative, runs
+from actuator_design.work.extract.signals import derivative, noise_level, runs
 
 #: Slowest motion taken as a stroke [m/s].
 MIN_VELOCITY_M_S = 1e-3
@@ -51,7 +51,7 @@ def strokes(length: np.ndarray, rate_hz: float) -> list[Stroke]:
     if len(length) < 7:
         return []
     v = -derivative(length, rate_hz, SPAN_S)
-    sigma = 1.4826 * float(np.median(np.abs(v - np.median(v))))
+    sigma = noise_level(v)
     need = max(3, int(MIN_STROKE_S * rate_hz))
     found: list[Stroke] = []
     for sign in (1, -1):
