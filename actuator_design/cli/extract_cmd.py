@@ -63,10 +63,23 @@ def command(
     table, legend = _points_table(points)
     out = console()
     out.print(table)
-    for line in legend + _evidence_lines(extraction):
+    for line in legend + _levels_lines(points) + _evidence_lines(extraction):
         out.print(line, markup=False)
     if output is not None:
         out.print(f"wrote {output}")
+
+
+def _levels_lines(points) -> list[str]:
+    """``activation levels (3): 200 kPa × 5 points, ...`` of the active points that carry an activation."""
+    from actuator_design.work.fitting.table import level_summary
+
+    active = [p for p in points if p.role == "active" and p.activation is not None]
+    if not active:
+        return []
+    unit = active[0].activation_unit
+    levels = level_summary([p.activation for p in active])
+    return [f"activation levels ({len(levels)}): "
+            + ", ".join(f"{activation_text(value, unit)} × {count} point(s)" for value, count in levels)]
 
 
 def _evidence_lines(extraction) -> list[str]:

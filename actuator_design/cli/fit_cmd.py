@@ -90,8 +90,11 @@ def command(
     head = next(iter(first), None)
     if len(data) == 1 and head is not None and "time" not in head.columns:
         chunks = _chain(head, first)
+        from actuator_design.work.rigs.mapping import nominal_levels
+
         report = fit_table(chunks, law=law, lo=lo_m, f0=f0, v_lo=v_lo_m_s, bounds=fit_bounds,
-                           isometric_velocity=isometric_below / 1e3, source=str(data[0]))
+                           isometric_velocity=isometric_below / 1e3, source=str(data[0]),
+                           levels=nominal_levels(rig_profile) if rig_profile is not None else None)
     else:
         from actuator_design.work.pipeline import PipelineOptions, fit_bench
 
@@ -153,14 +156,23 @@ def _print_human(doc: dict, output: Optional[Path]) -> None:
                       f"n {e['n']}, slope ratio {fmt(e['slope_ratio'])} held fixed)")
         _print_extras(out, fv)
     if doc["activation"] is not None:
-        levels = ", ".join(activation_text(level["activation"], unit) for level in doc["activation"]["levels"])
-        out.print(f"Activation levels fitted: {levels}")
+        out.print(escape(_levels_line(doc["activation"]["levels"], unit)))
     for note in doc["notes"]:
         out.print(f"note: {escape(note)}")
     if doc.get("points") is not None:
         out.print(f"{len(doc['points'])} extracted points fitted (listed with --json or in -o FIT.json)")
     if output is not None:
         out.print(f"wrote {output}")
+
+
+def _levels_line(levels: list, unit: str | None) -> str:
+    """``Activation levels: 200 kPa (force-length n 5; force-velocity not fitted), ...``."""
+    parts = []
+    for level in levels:
+        fits = [f"{name} n {level[key]['n']}" if level[key] is not None else f"{name} not fitted"
+                for key, name in (("force_length", "force-length"), ("force_velocity", "force-velocity"))]
+        parts.append(f"{activation_text(level['activation'], unit)} ({'; '.join(fits)})")
+    return f"Activation levels ({len(levels)}): " + ", ".join(parts)
 
 
 def _level(fit: dict, unit: str | None) -> str:

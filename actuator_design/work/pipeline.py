@@ -457,6 +457,7 @@ def fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
     from actuator_design.work.extract.trials import find_trials
     from actuator_design.work.fitting.table import fit_table
     from actuator_design.work.rigs import ATTRS_KEY, read_bench
+    from actuator_design.work.rigs.mapping import nominal_levels
 
     points, traces, frames, metadata = [], [], [], []
     for path in paths:
@@ -479,9 +480,10 @@ def fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
     combined.attrs = {ATTRS_KEY: {"activation_unit": unit}}
     source = ", ".join(options.display_names.get(str(p), str(p)) for p in paths)
     fit_notes: list[str] = []
+    levels = nominal_levels(options.rig_profile) if options.rig_profile is not None else None
     try:
         report = fit_table(combined, law=options.law, lo=options.lo_m, f0=options.f0_n,
-                           v_lo=options.v_lo_m_s, bounds=options.bounds, source=source)
+                           v_lo=options.v_lo_m_s, bounds=options.bounds, source=source, levels=levels)
     except FitError as exc:
         if "velocity" not in combined.columns or options.law != "both":
             raise
@@ -489,7 +491,7 @@ def fit_bench(paths: list[Path], options: PipelineOptions) -> BenchData:
         # Hill's hyperbola is convex). Report the force-length part and say why force-velocity is
         # not assessed, rather than failing the whole report or inventing a curve.
         report = fit_table(combined, law="force-length", lo=options.lo_m, f0=options.f0_n,
-                           v_lo=options.v_lo_m_s, bounds=options.bounds, source=source)
+                           v_lo=options.v_lo_m_s, bounds=options.bounds, source=source, levels=levels)
         fit_notes.append("force-velocity parameters not assessed: Hill's law (eq 2) could not be fitted to "
                          f"the extracted force-velocity points ({exc.message})")
     built = force_velocity_samples(points, v_lo=options.v_lo_m_s, source=source)

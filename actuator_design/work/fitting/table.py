@@ -11,8 +11,12 @@ Rules
   left out of the force-velocity fit: they belong to the force-length curve, not to F0.
 * ``law="both"`` fits every law the table has rows for and says which was skipped; asking for one
   law whose rows are missing is an error.
-* **Activation levels.** With an ``activation`` column each level is fitted separately. Values
-  closer than 1 % of the activation range form one level (a measured drive wobbles). The highest
+* **Activation levels.** With an ``activation`` column each level is fitted separately. Levels are
+  the nominal set points of the drive, which a measured drive wobbles around (:func:`group_levels`):
+  sorted values join the level opened by the lowest of them while they lie within
+  ``max(2 % of that level, the sensor noise, 1 % of the whole range)`` of it (the last term only
+  matters near zero, e.g. unpressurized holds). When the set points are known (a rig profile's
+  ``levels``), each value joins the nearest one. The highest
   level counts as maximal: its fits are the report's ``force_length``/``force_velocity`` (the ones
   ``check`` scores). ``lo`` applies to every level (it is geometry); ``f0``, ``v_lo`` and the bounds
   apply to the maximal level only (the envelope describes maximal activation), lower levels fit F0
@@ -45,29 +49,54 @@ from actuator_design.work.fitting.sufficient_stats import reduce_force_length
 
 LAWS = ("force-length", "force-velocity", "both")
 DEFAULT_ISOMETRIC_VELOCITY = 1e-4      # m/s
-LEVEL_TOLERANCE = 0.01                 # fraction of the activation range
+LEVEL_TOLERANCE = 0.02                 # fraction of the level: one set point
+RANGE_FLOOR = 0.01                     # fraction of the activation range: the tolerance near zero
 FV_LENGTH_WINDOW = 0.02                # isometric rows within 2 % of Lo anchor F0
 
 
-def group_levels(values) -> list[np.ndarray]:
-    """Cluster activation values: sorted values with gaps <= 1 % of the range join one level.
+def group_levels(values, *, nominal=None, noise: float = 0.0) -> list[np.ndarray]:
+    """Cluster activation values into levels by nominal set point (rules in the module doc).
 
     Parameters
     ----------
     values : array_like
-        Distinct activation values.
+        Activation values (any unit; duplicates are merged).
+    nominal : sequence of float, optional
+        Known set points, in the unit of ``values``: each value joins the nearest.
+    noise : float
+        Sensor noise of the activation, in the unit of ``values``.
 
     Returns
     -------
     list of numpy.ndarray
-        The members of each level, ascending.
+        The members of each level, ascending; no empty levels.
     """
     values = np.unique(np.asarray(values, dtype=float))
     if values.size <= 1:
         return [values]
-    gap = LEVEL_TOLERANCE * (values[-1] - values[0])
-    cuts = np.flatnonzero(np.diff(values) > gap) + 1
-    return np.split(values, cuts)
+    if nominal is not None and len(nominal):
+        centres = np.sort(np.asarray(nominal, dtype=float))
+        nearest = np.argmin(np.abs(values[:, None] - centres[None, :]), axis=1)
+        return [values[nearest == k] for k in range(centres.size) if np.any(nearest == k)]
+    floor = max(float(noise), RANGE_FLOOR * float(values[-1] - values[0]))
+    levels, anchor = [[values[0]]], values[0]
+    for value in values[1:]:
+        if value - anchor <= max(LEVEL_TOLERANCE * abs(anchor), floor):
+            levels[-1].append(value)
+        else:
+            levels.append([value])
+            anchor = value
+    return [np.array(level) for level in levels]
+
+
+def level_summary(values, *, nominal=None) -> list[tuple[float, int]]:
+    """``(median, count)`` of each activation level of ``values`` (see :func:`group_levels`), ascending."""
+    values = np.asarray(values, dtype=float)
+    out = []
+    for members in group_levels(values, nominal=nominal):
+        inside = (values >= members[0]) & (values <= members[-1])
+        out.append((float(np.median(values[inside])), int(inside.sum())))
+    return out
 
 
 class _Accumulator:
@@ -147,7 +176,7 @@ def _fv_samples(acc, members):
 
 
 def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=None,
-              isometric_velocity: float = DEFAULT_ISOMETRIC_VELOCITY, source=None) -> FitReport:
+              isometric_velocity: float = DEFAULT_ISOMETRIC_VELOCITY, source=None, levels=None) -> FitReport:
     """Fit eq (1) and/or eq (2) to a tidy bench table, per activation level (rules in the module doc).
 
     Parameters
@@ -168,6 +197,9 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
         Rows with ``|velocity|`` up to this [m/s] are isometric.
     source : str, optional
         The data file, named in messages and stored in the report.
+    levels : sequence of float, optional
+        Nominal activation set points in the activation's SI unit (a rig profile's ``levels``); None:
+        clustered from the values.
 
     Returns
     -------
@@ -205,7 +237,7 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
 
     has_activation = "activation" in acc.columns
     values = sorted(set(acc.fl_stats) | set(acc.fv))
-    groups = group_levels(values) if has_activation else [np.array([math.nan])]
+    groups = group_levels(values, nominal=levels) if has_activation else [np.array([math.nan])]
     levels = []
     for index, members in enumerate(groups):
         maximal = index == len(groups) - 1

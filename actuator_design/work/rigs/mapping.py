@@ -8,6 +8,9 @@ A **rig profile** is a small TOML file, validated with pydantic::
     sample_rate_hz = 1000.0         # optional: when the file does not say
     sheet = "Specimen 2"            # optional: the worksheet of an xlsx workbook (default: the first)
     shortening_velocity = "negative" # the rig records shortening as negative velocity
+    protocol = "isotonic"           # optional: every trial's protocol (else decided from the recording)
+    levels = [200, 400, 600]        # optional: nominal activation set points ...
+    levels_unit = "kPa"             # ... in this unit (each measured level joins the nearest)
 
     [columns.length]
     channel = "Position"
@@ -93,6 +96,8 @@ class RigProfile(BaseModel):
     sheet: Annotated[str, Field(min_length=1)] | None = None
     shortening_velocity: Literal["positive", "negative"] = "positive"
     protocol: Literal["isometric", "isotonic", "isovelocity", "work loop"] | None = None
+    levels: list[FiniteFloat] | None = None
+    levels_unit: str | None = None
     columns: dict[TidyColumn, ColumnSpec] = Field(default_factory=dict)
 
     @field_validator("format")
@@ -183,6 +188,8 @@ def _check_profile_units(profile: RigProfile, *, source) -> None:
 
 
 def _toml_value(value) -> str:
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, (int, float)):
@@ -212,7 +219,8 @@ def parse_map_items(mapping) -> dict[str, tuple[str, str | None]]:
     Parameters
     ----------
     mapping : str, sequence of str, or mapping
-        ``"length=AI0 force=Load[kN]"``, ``["length=AI0", "force=AI1"]`` or ``{"length": "AI0"}``.
+        ``"length=AI0 force=Load[kN]"``, ``["length=AI0", "force=AI1"]`` or ``{"length": "AI0"}``. An empty
+        channel (``activation=``) maps nothing to the column: the channel it would take is ignored.
 
     Raises
     ------
@@ -233,7 +241,7 @@ def parse_map_items(mapping) -> dict[str, tuple[str, str | None]]:
     parsed: dict[str, tuple[str, str | None]] = {}
     for piece in pieces:
         match = _MAP_ITEM.match(piece)
-        if not match or not match.group("channel"):
+        if not match or (not match.group("channel") and match.group("unit")):
             raise UsageError(f"--map item '{piece}' is not COLUMN=CHANNEL; write e.g. --map length=AI0 "
                              "force=Load[kN]")
         column = match.group("column").lower()
@@ -340,6 +348,24 @@ class MappingPlan:
         return self.profile.model_copy(update={"columns": columns})
 
 
+def nominal_levels(profile) -> list[float] | None:
+    """The profile's nominal activation ``levels`` in the SI unit of ``levels_unit`` (None without them).
+
+    Raises
+    ------
+    UnitError
+        ``levels`` given without ``levels_unit``, or an unknown unit.
+    """
+    profile = coerce_profile(profile)
+    if not profile.levels:
+        return None
+    if not profile.levels_unit:
+        raise UnitError("the profile gives levels without levels_unit; add e.g. levels_unit = \"kPa\"")
+    unit = units_mod.parse_unit(profile.levels_unit, column="levels")
+    return [float(v) for v in units_mod.to_si(np.asarray(profile.levels, dtype=float), unit,
+                                               units_mod.si_unit_for(unit))]
+
+
 def coerce_profile(profile) -> RigProfile:
     """A :class:`RigProfile` from ``None`` (empty profile), a profile, a dict or a TOML path."""
     if profile is None:
@@ -402,7 +428,12 @@ def resolve(source: RigSource, *, mapping=None, profile=None) -> MappingPlan:
     """
     profile = coerce_profile(profile)
     explicit = {c: (s.channel, s.unit, s, "profile") for c, s in profile.columns.items()}
+    ignored = set()
     for column, (channel, unit) in parse_map_items(mapping).items():
+        if not channel:
+            ignored.add(column)
+            explicit.pop(column, None)
+            continue
         base = explicit.get(column, (None, None, ColumnSpec(channel=channel), ""))[2]
         spec = base.model_copy(update={"channel": channel, "unit": unit or (base.unit if base.channel
                                                                              == channel else None)})
@@ -419,9 +450,9 @@ def resolve(source: RigSource, *, mapping=None, profile=None) -> MappingPlan:
                                   where=f"column '{channel_name}'")
         chosen[column] = (channel.name, spec, origin)
         used.add(channel.name)
-    unmapped = {}
+    unmapped = {column: f"ignored: --map {column}= maps no channel" for column in ignored}
     for column in tidy.COLUMNS:
-        if column in chosen:
+        if column in chosen or column in ignored:
             continue
         name, why = _default_channel(column, source, used)
         if name is None:
