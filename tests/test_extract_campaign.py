@@ -225,7 +225,7 @@ def test_damper_does_not_bring_the_force_velocity_curve_into_the_band(assessed):
     chord = 1.0 + (s.f[-1] - 1.0) * s.x / s.x[-1]
     assert np.all(s.f[1:-1] > chord[1:-1])
     hill = assessed["damped"].candidate.force_velocity
-    assert hill is None or hill.a_rel > 1e3    # Hill's law fails or runs off (a' -> inf): not hyperbolic
+    assert hill is None or hill.linear_limit   # Hill's law fails or runs off to its linear limit: not hyperbolic
 
 
 @pytest.fixture(scope="module")

@@ -187,6 +187,8 @@ def _print_extras(out, fit: dict) -> None:
         out.print(f"active bounds: {active}")
     if fit["ci95"]:
         out.print("95% intervals: " + ", ".join(f"{p} \\[{fmt(lo)}, {fmt(hi)}]" for p, (lo, hi) in fit["ci95"].items()))
+    for finding in fit.get("findings") or ():
+        out.print(f"[bold]finding:[/] {escape(finding)}")
     for warning in fit["warnings"]:
         out.print(f"[bold yellow]warning:[/] {escape(warning)}")
     for note in fit["notes"]:

@@ -113,12 +113,17 @@ class ForceVelocityParameters:
     valid_range : tuple of float or None
         ``(v_min, v_max)`` [V/VLo] of the concentric curve the constants rest on (a fit's measured
         velocities, from ``v = 0`` where ``f = 1`` by normalization); None means unrestricted.
+    linear_limit : str or None
+        Set (to the finding that says so) when the constants are a fit's *linear limit*: ``a_rel`` and
+        ``b_rel`` then only represent the line ``f = 1 - (a_rel/b_rel) v`` (their ratio is the slope),
+        and the criteria on them fail with this text instead of a margin.
     """
 
     a_rel: float
     b_rel: float
     eccentric_asymptote: float | None = None
     valid_range: tuple[float, float] | None = None
+    linear_limit: str | None = None
 
     def __post_init__(self):
         for name in ("a_rel", "b_rel"):
@@ -131,6 +136,10 @@ class ForceVelocityParameters:
     def to_dict(self) -> dict:
         """``{"kind": "parametric", "a_rel": …, "b_rel": …, "eccentric_asymptote": … or None,
         "valid_range": [v_min, v_max] or None}``."""
+        if self.linear_limit:
+            return {"kind": "parametric", "a_rel": None, "b_rel": None, "linear_limit": self.linear_limit,
+                    "slope": self.a_rel / self.b_rel, "eccentric_asymptote": self.eccentric_asymptote,
+                    "valid_range": _range_dict(self.valid_range)}
         return {"kind": "parametric", "a_rel": self.a_rel, "b_rel": self.b_rel,
                 "eccentric_asymptote": self.eccentric_asymptote,
                 "valid_range": _range_dict(self.valid_range)}

@@ -34,6 +34,13 @@ from actuator_design.errors import InputFileError
 
 SCHEMA_VERSION = 1
 MM = 1e3  # mm per m
+#: a/F0 or b/VLo above which a Hill solution is its *linear limit* (a, b -> inf with a/b fixed):
+#: F = F0 - (a/b) V, a straight line from F0 to V0 = b F0/a. At a/F0 = 100 the hyperbola bends by
+#: under 1 % of F0 over 0 <= V <= V0, so its constants no longer mean anything: they are not reported.
+LINEAR_LIMIT_REL = 100.0
+#: a/F0 by which a linear limit read back from JSON is represented (the line is evaluated exactly by
+#: the cancellation-free form of eq 2, :func:`actuator_design.models.force_velocity.hill_force`).
+LINEAR_LIMIT_REPRESENTATION = 1e12
 
 
 def _num(value) -> float | None:
@@ -287,15 +294,34 @@ class HillSolution:
     solver: str
     active_bounds: tuple = ()
 
+    @property
+    def linear_limit(self) -> bool:
+        """True when ``a_rel`` or ``b_rel`` exceeds :data:`LINEAR_LIMIT_REL`: the line ``F0 - (a/b) V``."""
+        return bool(self.a_rel > LINEAR_LIMIT_REL or self.b_rel > LINEAR_LIMIT_REL)
+
     def to_dict(self) -> dict:
-        return {"a_rel": _num(self.a_rel), "b_rel": _num(self.b_rel), "a_n": _num(self.a_n),
-                "b_mm_s": _scaled(self.b_m_s, MM), "f0_n": _num(self.f0_n),
-                "v0_mm_s": _scaled(self.v0_m_s, MM), "rms_n": _num(self.rms_n),
-                "objective": self.objective, "status": self.status, "solver": self.solver,
-                "active_bounds": [b.to_dict() for b in self.active_bounds]}
+        """JSON-ready; a linear limit gives ``a_rel``, ``b_rel``, ``a_n``, ``b_mm_s`` null, ``linear_limit``
+        true and its slope ``F0/V0`` [N per mm/s]."""
+        out = {"a_rel": _num(self.a_rel), "b_rel": _num(self.b_rel), "a_n": _num(self.a_n),
+               "b_mm_s": _scaled(self.b_m_s, MM), "f0_n": _num(self.f0_n),
+               "v0_mm_s": _scaled(self.v0_m_s, MM), "rms_n": _num(self.rms_n),
+               "objective": self.objective, "status": self.status, "solver": self.solver,
+               "active_bounds": [b.to_dict() for b in self.active_bounds], "linear_limit": self.linear_limit}
+        if self.linear_limit:
+            out.update(a_rel=None, b_rel=None, a_n=None, b_mm_s=None,
+                       slope_n_per_mm_s=_num(self.f0_n / (self.v0_m_s * MM)))
+        return out
 
     @classmethod
-    def from_dict(cls, data: dict) -> "HillSolution":
+    def from_dict(cls, data: dict, v_lo_m_s: float | None = None) -> "HillSolution":
+        """Inverse of :meth:`to_dict`; a linear limit comes back represented by
+        ``a_rel = LINEAR_LIMIT_REPRESENTATION`` (``b_rel`` against ``v_lo_m_s`` when given, else V0)."""
+        if data.get("linear_limit"):
+            f0, v0 = _float(data["f0_n"]), _float(data["v0_mm_s"]) / MM
+            a, b = LINEAR_LIMIT_REPRESENTATION * f0, LINEAR_LIMIT_REPRESENTATION * v0
+            b_rel = LINEAR_LIMIT_REPRESENTATION if v_lo_m_s is None else b / v_lo_m_s
+            return cls(a, b, f0, LINEAR_LIMIT_REPRESENTATION, b_rel, v0, _float(data["rms_n"]), data["objective"],
+                       data["status"], data["solver"], tuple(ActiveBound.from_dict(x) for x in data.get("active_bounds", ())))
         return cls(_float(data["a_n"]), _float(data["b_mm_s"]) / MM, _float(data["f0_n"]),
                    _float(data["a_rel"]), _float(data["b_rel"]), _float(data["v0_mm_s"]) / MM,
                    _float(data["rms_n"]), data["objective"], data["status"], data["solver"],
@@ -363,6 +389,9 @@ class ForceVelocityFit:
     bounds : dict or None
     activation : float or None
     notes : tuple of str
+    findings : tuple of str
+        What the fit says about the data in words: Hill's law reduced to its linear limit, or a
+        concave hyperbola found by the algebraic step.
     """
 
     refined: HillSolution
@@ -378,10 +407,16 @@ class ForceVelocityFit:
     bounds: dict | None = None
     activation: float | None = None
     notes: tuple = ()
+    findings: tuple = ()
 
     @property
     def a_rel(self) -> float:
         return self.refined.a_rel
+
+    @property
+    def linear_limit(self) -> bool:
+        """True when the refined solution is Hill's linear limit (its constants are not reported)."""
+        return self.refined.linear_limit
 
     @property
     def b_rel(self) -> float:
@@ -411,25 +446,28 @@ class ForceVelocityFit:
                "b_rel_equals_a_rel": bool(self.b_rel_equals_a_rel),
                "velocity_range_mm_s": [_scaled(self.velocity_min_m_s, MM), _scaled(self.velocity_max_m_s, MM)],
                "velocity_range": _range_list(self.velocity_range)}
+        if self.linear_limit:
+            out.update(a_rel=None, b_rel=None, a_n=None, b_mm_s=None)
         out.update(self.quality.to_dict())
         out.update({"status": self.status, "active_bounds": [b.to_dict() for b in r.active_bounds],
                     "algebraic": self.algebraic.to_dict(), "refined": r.to_dict(),
                     "eccentric": None if self.eccentric is None else self.eccentric.to_dict(),
                     "bounds": _bounds_to_dict(self.bounds), "activation": _num(self.activation),
-                    "notes": list(self.notes)})
+                    "notes": list(self.notes), "linear_limit": self.linear_limit,
+                    "findings": list(self.findings)})
         return out
 
     @classmethod
     def from_dict(cls, data: dict) -> "ForceVelocityFit":
         vmin, vmax = data["velocity_range_mm_s"]
-        return cls(HillSolution.from_dict(data["refined"]), HillSolution.from_dict(data["algebraic"]),
-                   data["f0_source"], None if data.get("v_lo_mm_s") is None else float(data["v_lo_mm_s"]) / MM,
-                   bool(data["b_rel_equals_a_rel"]), _float(vmin) / MM, _float(vmax) / MM,
+        v_lo = None if data.get("v_lo_mm_s") is None else float(data["v_lo_mm_s"]) / MM
+        return cls(HillSolution.from_dict(data["refined"], v_lo), HillSolution.from_dict(data["algebraic"], v_lo),
+                   data["f0_source"], v_lo, bool(data["b_rel_equals_a_rel"]), _float(vmin) / MM, _float(vmax) / MM,
                    FitQuality.from_dict(data),
                    None if data.get("eccentric") is None else EccentricFit.from_dict(data["eccentric"]),
                    data["status"], _bounds_from_dict(data.get("bounds")),
                    None if data.get("activation") is None else float(data["activation"]),
-                   tuple(data.get("notes", ())))
+                   tuple(data.get("notes", ())), tuple(data.get("findings", ())))
 
 
 @dataclass(frozen=True)

@@ -57,7 +57,7 @@ def hill_force(V, F0, a, b):
     F0 = np.asarray(F0, dtype=float)
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
-    return (F0 + a) * b / (V + b) - a
+    return (F0 * b - a * V) / (V + b)
 
 
 def hill_velocity(F, F0, a, b):
@@ -100,7 +100,10 @@ def unloaded_velocity(F0, a, b):
 
 
 def hill_force_normalized(v, a_rel, b_rel):
-    """Normalized Hill law at ``Lo``: ``f(v) = b'(1 + a')/(v + b') - a'``.
+    """Normalized Hill law at ``Lo``: ``f(v) = b'(1 + a')/(v + b') - a' = (b' - a' v)/(v + b')``.
+
+    The second form is evaluated (no cancellation as ``a', b'`` grow towards the linear limit
+    ``f = 1 - (a'/b') v``).
 
     Parameters
     ----------
@@ -124,7 +127,7 @@ def hill_force_normalized(v, a_rel, b_rel):
     v = np.asarray(v, dtype=float)
     a_rel = np.asarray(a_rel, dtype=float)
     b_rel = np.asarray(b_rel, dtype=float)
-    return b_rel * (1.0 + a_rel) / (v + b_rel) - a_rel
+    return (b_rel - a_rel * v) / (v + b_rel)
 
 
 def eccentric_shape_constant(a_rel, b_rel, asymptote, slope_ratio=DEFAULT_SLOPE_RATIO):

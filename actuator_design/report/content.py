@@ -182,9 +182,10 @@ def fit_tables(assessment: Assessment) -> tuple[Table, ...]:
     if report.force_velocity is not None:
         fv = report.force_velocity
         r, alg = fv.refined, fv.algebraic
-        rows = [("a/FLo, b/VLo", f"{fmt(r.a_rel, 5)}, {fmt(r.b_rel, 5)}"
-                 + (" (b/VLo = a/FLo by construction: VLo taken as V0)" if fv.b_rel_equals_a_rel else "")),
-                ("a [N], b [mm/s]", f"{fmt(r.a_n)}, {fmt(r.b_m_s * 1e3)}"),
+        rows = [("a/FLo, b/VLo", _hill_constants(fv, 5)
+                 + (" (b/VLo = a/FLo by construction: VLo taken as V0)"
+                    if fv.b_rel_equals_a_rel and not fv.linear_limit else "")),
+                ("a [N], b [mm/s]", "— (a, b → ∞)" if fv.linear_limit else f"{fmt(r.a_n)}, {fmt(r.b_m_s * 1e3)}"),
                 ("F0 [N]", f"{fmt(r.f0_n)} ({fv.f0_source})"),
                 ("V0 = b·F0/a [mm/s]", fmt(r.v0_m_s * 1e3)),
                 ("status", fv.status),
@@ -195,6 +196,7 @@ def fit_tables(assessment: Assessment) -> tuple[Table, ...]:
             e = fv.eccentric
             rows.append(("eccentric asymptote [F/FLo]",
                          f"{fmt(e.asymptote)} (95 %: [{fmt(e.ci95[0])}, {fmt(e.ci95[1])}], n = {e.n})"))
+        rows += [("finding", n) for n in fv.findings]
         rows += [("note", n) for n in fv.notes]
         tables.append(Table("table-fit-force-velocity", "Force-velocity fit, eq (2)",
                             ("Quantity", "Value"), tuple(rows), widths=(1.2, 3.0)))
@@ -205,7 +207,7 @@ def fit_tables(assessment: Assessment) -> tuple[Table, ...]:
             rows.append((activation_text(level.activation, report.activation_unit),
                          "—" if fl is None else f"{fmt(fl.k1, 4)}, {fmt(fl.k2, 4)}, {fmt(fl.k3, 4)}",
                          "—" if fl is None else fmt(fl.f0_n),
-                         "—" if fv is None else f"{fmt(fv.a_rel, 3)}, {fmt(fv.b_rel, 3)}",
+                         "—" if fv is None else _hill_constants(fv, 3),
                          "maximal" if level.activation == report.maximal_activation else ""))
         tables.append(Table("table-fit-levels", "Fits per activation level",
                             ("Activation", "k1, k2, k3", "FLo [N]", "a/FLo, b/VLo", ""), tuple(rows),
@@ -265,6 +267,13 @@ def _numbered(sections: tuple[Section, ...]) -> tuple[Section, ...]:
             tables.append(replace(table, title=f"Table {n}. {table.title}"))
         out.append(replace(section, tables=tuple(tables)))
     return tuple(out)
+
+
+def _hill_constants(fv, digits: int) -> str:
+    """``a/FLo, b/VLo`` as text; a linear limit (constants run off to infinity) in words, never its numbers."""
+    if fv.linear_limit:
+        return "linear limit (Hill's law does not apply)"
+    return f"{fmt(fv.a_rel, digits)}, {fmt(fv.b_rel, digits)}"
 
 
 def build_content(assessment: Assessment, figures: tuple[Figure, ...], extraction_figures: tuple[Figure, ...],

@@ -363,6 +363,21 @@ def _fit_valid_range(part: str, table: Mapping) -> tuple[float, float] | None:
     return (0.0, measured[1]) if measured is not None and measured[1] > 0 else None
 
 
+def _linear_limit_part(table: Mapping, source) -> ForceVelocityParameters:
+    """The force-velocity part of a fit whose Hill solution is its linear limit ``f = 1 - (VLo/V0) v``,
+    represented by ``b_rel = LINEAR_LIMIT_REPRESENTATION``, ``a_rel = b_rel VLo/V0`` (the ratio is the slope)."""
+    from actuator_design.domain.fit_result import LINEAR_LIMIT_REPRESENTATION
+
+    v0 = _number(table.get("v0_mm_s"), "force_velocity.v0_mm_s", source)
+    v_lo = table.get("v_lo_mm_s")
+    slope = 1.0 if v_lo is None else _number(v_lo, "force_velocity.v_lo_mm_s", source) / v0
+    text = next(iter(table.get("findings") or ()), "Hill's law does not apply: the fit is its linear limit")
+    ecc = table.get("eccentric")
+    return ForceVelocityParameters(LINEAR_LIMIT_REPRESENTATION * slope, LINEAR_LIMIT_REPRESENTATION,
+                                   eccentric_asymptote=ecc.get("asymptote") if isinstance(ecc, Mapping) else None,
+                                   valid_range=_fit_valid_range(FORCE_VELOCITY, table), linear_limit=text)
+
+
 def candidate_from_mapping(doc: Mapping, *, source, name: str, base: Path = Path("."),
                            scales: Mapping[str, float] | None = None) -> Candidate:
     """Build a candidate from a parameter document or a fit result (see the module docstring)."""
@@ -390,7 +405,10 @@ def candidate_from_mapping(doc: Mapping, *, source, name: str, base: Path = Path
             table = flat
         if table is None:
             continue
-        if is_fit and isinstance(table, Mapping):
+        if is_fit and part == FORCE_VELOCITY and isinstance(table, Mapping) and table.get("linear_limit"):
+            parts[part] = _linear_limit_part(table, source)
+            table = None
+        elif is_fit and isinstance(table, Mapping):
             valid = _fit_valid_range(part, table)
             table = {k: v for k, v in table.items() if k in _PART_KEYS[part] or k == "eccentric"
                      or k == "eccentric_asymptote"}
@@ -402,7 +420,8 @@ def candidate_from_mapping(doc: Mapping, *, source, name: str, base: Path = Path
                     table["eccentric_asymptote"] = ecc.get("asymptote") if isinstance(ecc, Mapping) else ecc
                 if table.get("eccentric_asymptote") is None:
                     table.pop("eccentric_asymptote", None)
-        parts[part] = _part_from_table(part, table, source, base, merged, strict=not is_fit)
+        if table is not None:
+            parts[part] = _part_from_table(part, table, source, base, merged, strict=not is_fit)
         if is_fit and isinstance(doc.get(part), Mapping):
             for key in SCALE_KEYS:
                 value = doc[part].get(key)

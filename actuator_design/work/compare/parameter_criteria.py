@@ -104,6 +104,21 @@ def parameter_criterion(param: str, value: float, envelope, precision: str) -> C
         details={"printed_bound": list(printed), "compared_value": compared, "precision": precision})
 
 
+def linear_limit_parameter(param: str, envelope, finding: str) -> Criterion:
+    """A force-velocity parameter criterion failed because the fit is Hill's linear limit.
+
+    The constants ran off towards infinity: no value and no margin is reported, the message is the
+    finding (``"Hill's law does not apply: ..."``).
+    """
+    eq = envelope.equations.get(param)
+    lo, hi = envelope.bounds[param]
+    printed = envelope.printed_bounds.get(param, (repr(lo), repr(hi)))
+    return Criterion(name=f"{FORCE_VELOCITY}.parameter.{param}", passed=False, value=None, bound=(lo, hi),
+                     margin=None, where=f"eq {eq}" if eq else "derived bound",
+                     message=f"{param} fails {printed[0]} ≤ {param} ≤ {printed[1]}: {finding}", part=FORCE_VELOCITY,
+                     unit="bound width", quality=0.0, details={"linear_limit": True})
+
+
 def not_assessed_parameter(param: str, envelope, reason: str) -> Criterion:
     """A parameter criterion that could not be assessed (the candidate lacks the part)."""
     part = FORCE_LENGTH if param in FORCE_LENGTH_PARAMETERS else FORCE_VELOCITY

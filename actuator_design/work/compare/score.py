@@ -38,7 +38,7 @@ from actuator_design.work.compare.band_criteria import band_criteria
 from actuator_design.work.compare.curves import force_length_on_range, force_velocity_on_range
 from actuator_design.work.compare.eccentric import eccentric_criteria
 from actuator_design.work.compare.parameter_criteria import (
-    not_assessed_parameter, parameter_criterion, parameter_names,
+    linear_limit_parameter, not_assessed_parameter, parameter_criterion, parameter_names,
 )
 from actuator_design.work.compare.settings import CompareSettings
 
@@ -92,7 +92,9 @@ def _force_velocity(candidate: Candidate, envelope, settings: CompareSettings, n
     if judged is None:
         return _missing(FORCE_VELOCITY, envelope, names, extra)
     out = []
-    if isinstance(part, ForceVelocityParameters):
+    if isinstance(part, ForceVelocityParameters) and part.linear_limit:
+        out += [linear_limit_parameter(p, envelope, part.linear_limit) for p in names]
+    elif isinstance(part, ForceVelocityParameters):
         out += [parameter_criterion(p, getattr(part, p), envelope, settings.precision) for p in names]
     elif part is None:
         out += [not_assessed_parameter(p, envelope, "Hill's law (eq 2) was not fitted to the measured samples")

@@ -1,6 +1,6 @@
 """Fit of Hill's law, Klute et al. (2002) eq (2), and of the eccentric branch's asymptote.
 
-Two stages (DESIGN.md, "Fitting, convexly"):
+Two stages (the project README, "Fitting"):
 
 1. **Algebraic, convex.** Eq (2) at the isometric force F0 rearranges to ``F V = c - b F - a V`` with
    ``c = b F0``, linear in ``(a, b, c)``: a least-squares problem solved from sufficient statistics
@@ -34,7 +34,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from actuator_design.domain.fit_result import ActiveBound, EccentricFit, FitQuality, ForceVelocityFit, HillSolution
+from actuator_design.domain.fit_result import (
+    ActiveBound,
+    EccentricFit,
+    FitQuality,
+    ForceVelocityFit,
+    HillSolution,
+)
 from actuator_design.errors import FitError, ValidationError
 from actuator_design.models.force_velocity import DEFAULT_SLOPE_RATIO, eccentric_force
 from actuator_design.work.fitting.bounds import FORCE_VELOCITY_PARAMS, ResolvedBounds, resolve_bounds
@@ -290,9 +296,27 @@ def _unrefined(residual, algebraic: HillSolution, f0, stats, source):
     return _with_rms(algebraic, math.nan), _Refinement(x, full, gn if f0 is None else gn[1:, 1:], residual)
 
 
-#: a/F0 above which an unbounded Hill fit is reported as divergent: the hyperbola has become a line.
-#: Table 2 spans 0.12-0.81; a/F0 = 100 bends the curve by under 1 % of F0 over 0 <= V <= V0.
-DIVERGENT_A_REL = 100.0
+def hill_findings(algebraic: HillSolution, refined: HillSolution) -> tuple[str, ...]:
+    """What the solutions say about the data, in words.
+
+    - The refined solution is Hill's linear limit (:data:`~actuator_design.domain.fit_result.LINEAR_LIMIT_REL`):
+      no convex hyperbola fits better than a straight line, so Hill's law does not apply; its constants
+      ran off and are not reported, only the line's F0 and V0.
+    - The algebraic step (unbounded) found ``a < 0``: a *concave* hyperbola, the force falling faster
+      than linearly with velocity (Hill's is convex, ``a > 0``).
+    """
+    out = []
+    concave = math.isfinite(algebraic.a_rel) and algebraic.a_rel < 0
+    if refined.linear_limit:
+        shape = "concave" if concave else "not convex"
+        out.append(f"Hill's law does not apply: the data are {shape}; the best Hill member is its linear limit, "
+                   f"F0 = {refined.f0_n:.4g} N, V0 = {refined.v0_m_s * 1e3:.4g} mm/s (a, b -> infinity; "
+                   f"force RMS {refined.rms_n:.4g} N)")
+    if concave:
+        out.append(f"the algebraic step found a concave hyperbola (a_rel = {algebraic.a_rel:.3g} < 0, F0 = "
+                   f"{algebraic.f0_n:.4g} N, V0 = {algebraic.v0_m_s * 1e3:.4g} mm/s): the force falls faster "
+                   "than linearly with velocity, unlike Hill's convex law")
+    return tuple(out)
 
 
 def _force_rms(residual, solution: HillSolution, stats: SufficientStats) -> float:
@@ -320,7 +344,7 @@ def _refined_quality(refinement: _Refinement, refined: HillSolution, f0, v_lo, s
         return np.array(out)
 
     cov = None
-    if dof > 0:
+    if dof > 0 and not refined.linear_limit:
         try:
             cov_x = ssr / dof * np.linalg.inv(refinement.gauss_newton)
             cov = propagate_covariance(derived, refinement.x, cov_x)
@@ -332,10 +356,10 @@ def _refined_quality(refinement: _Refinement, refined: HillSolution, f0, v_lo, s
                         law="Hill's hyperbola (eq 2)", variable="velocity")
     if text:
         warnings.append(text)
-    if refined.a_rel > DIVERGENT_A_REL:
-        warnings.append(f"Hill's a and b ran off to a/F0 = {refined.a_rel:.3g}: the force falls linearly or "
-                        "faster than linearly with velocity (no convex hyperbola fits), so Hill's law does "
-                        "not describe these data; judge the measured points instead")
+    if refined.linear_limit:
+        warnings.append("Hill's a and b ran off to the linear limit: the force falls linearly or faster than "
+                        "linearly with velocity (no convex hyperbola fits), so Hill's law does not describe "
+                        "these data; judge the measured points instead (no confidence intervals)")
     sst = residual.sst
     return FitQuality(n=n, dof=dof, rms_n=rms_n, rms=rms_n / refined.f0_n,
                       r2=1.0 - ssr / sst if sst > 0 else math.nan, parameters=tuple(names),
@@ -538,6 +562,7 @@ def _fit_concentric(stats: SufficientStats, samples, f0, v_lo, box: _Box, refine
         notes.append("not refined: the result is the algebraic solution")
     quality, rms_n = _refined_quality(refinement, refined, f0, v_lo, stats)
     refined = _with_rms(refined, rms_n)
+    findings = hill_findings(algebraic, refined)
     if refined.a_rel <= POSITIVE_FLOOR * 10:
         notes.append("a_rel reached 0: the data are not hyperbolic in the Hill sense")
     if v_lo is None:
@@ -549,7 +574,8 @@ def _fit_concentric(stats: SufficientStats, samples, f0, v_lo, box: _Box, refine
                             velocity_min_m_s=stats.x_min, velocity_max_m_s=stats.x_max,
                             quality=quality, eccentric=None, status=refined.status,
                             bounds=box.resolved.to_dict(),
-                            activation=None if activation is None else float(activation), notes=tuple(notes))
+                            activation=None if activation is None else float(activation), notes=tuple(notes),
+                            findings=findings)
 
 
 def _with_rms(solution: HillSolution, rms_n: float) -> HillSolution:

@@ -6,7 +6,13 @@ In the scaled units of the force-velocity reduction (``t = V / v_scale``, ``f = 
 parameters are ``x = (F0, alpha, b)`` (``F0`` scaled by ``f_scale``, ``alpha = a_rel``, ``b`` scaled by
 ``v_scale``) and Hill's law (Klute et al. 2002, eq 2) reads
 
-.. math:: g(t) = F_0 \\left((1 + \\alpha)\\, b\\, p_1(t) - \\alpha\\right), \\qquad p_m(t) = (t + b)^{-m}.
+.. math:: g(t) = F_0 \\left((1 + \\alpha)\\, b\\, p_1(t) - \\alpha\\right)
+          = F_0 \\frac{b - \\alpha t}{t + b}, \\qquad p_m(t) = (t + b)^{-m}.
+
+On the samples the second form is evaluated: the first cancels catastrophically when ``alpha`` and
+``b`` run off together towards the linear limit (``alpha ~ 1e13`` loses every digit of the residual).
+The binned sums keep the first form (their basis is ``p_m``); a fit that runs off to the linear limit
+is reported as such (:data:`actuator_design.domain.fit_result.LINEAR_LIMIT_REL`), not by its constants.
 
 The refinement minimizes ``cost = 1/2 sum_i w_i (f_i - g(t_i))^2``. Both evaluators return the cost,
 its gradient and the Gauss-Newton matrix ``J^T W J`` in all three variables.
@@ -90,7 +96,7 @@ class SampleResidual:
 
     def residual(self, F0, alpha, b) -> np.ndarray:
         """``f - g(t)`` per sample."""
-        return self.f - F0 * ((1 + alpha) * b / (self.t + b) - alpha)
+        return self.f - F0 * (b - alpha * self.t) / (self.t + b)
 
     def ssr(self, F0, alpha, b) -> float:
         """Weighted residual sum of squares; NaN when the model is not finite on the samples."""
@@ -104,10 +110,11 @@ class SampleResidual:
         if not b > -self.t_min or not (d > 0).all():
             return math.nan, None, None
         p1 = 1.0 / d
-        r = self.f - F0 * ((1 + alpha) * b * p1 - alpha)
+        shape = (b - alpha * self.t) * p1
+        r = self.f - F0 * shape
         J = np.empty((self.t.size, 3))
-        J[:, 0] = (1 + alpha) * b * p1 - alpha
-        J[:, 1] = F0 * (b * p1 - 1.0)
+        J[:, 0] = shape
+        J[:, 1] = -F0 * self.t * p1
         J[:, 2] = F0 * (1 + alpha) * self.t * p1 * p1
         wr = r if self.w is None else self.w * r
         WJ = J if self.w is None else J * self.w[:, None]

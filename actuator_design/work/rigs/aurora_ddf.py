@@ -1,6 +1,6 @@
 """Reader for Aurora Scientific Dynamic Muscle Control (DMC) data files, ``.ddf``.
 
-Layout (tab-separated text, see DESIGN.md §3)::
+Layout (tab-separated text; the project README, "Rig files")::
 
     DMCv5.3 Data File
     Sample Frequency (Hz): 10000
