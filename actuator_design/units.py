@@ -114,7 +114,13 @@ def normalize_unit_text(text: str | None) -> str:
     return unit
 
 
-def parse_unit(text: str | None, *, column: str, source=None):
+#: A unit each tidy column can be written in, for the hint of a missing unit.
+EXAMPLE_UNITS = {"time": ("time", "s"), "length": ("length", "mm"), "force": ("force", "N"),
+                 "velocity": ("velocity", "mm/s"), "activation": ("drive (pressure, voltage, current, temperature)",
+                                                              "kPa")}
+
+
+def parse_unit(text: str | None, *, column: str, source=None, needs: str | None = None, header: str | None = None):
     """Parse a unit string into a :class:`ScaledUnit` or a :class:`pint.Unit`.
 
     Parameters
@@ -125,6 +131,11 @@ def parse_unit(text: str | None, *, column: str, source=None):
         Column (channel) the unit belongs to, named in error messages.
     source : path-like, optional
         File the column comes from, named in error messages.
+    needs : str, optional
+        The tidy column it feeds (``"time"``, ``"force"``, ...): the hint of a missing unit names that
+        dimension and one of its units (:data:`EXAMPLE_UNITS`).
+    header : str, optional
+        The column's name as written in the file, for the hint (default ``column``).
 
     Returns
     -------
@@ -138,8 +149,12 @@ def parse_unit(text: str | None, *, column: str, source=None):
     """
     unit = normalize_unit_text(text)
     if not unit:
-        raise UnitError(f"column '{column}' has no unit; write it in the header like '{column} [mm]' "
-                        f"or give it in the mapping like {column}[mm] or in the rig profile",
+        dimension, example = EXAMPLE_UNITS.get(needs, ("", "unit"))
+        name = header or column
+        needed = f"; it needs a {dimension} unit" if dimension else ""
+        mapped = f"{needs}={name}[{example}]" if needs else f"{name}[{example}]"
+        raise UnitError(f"column '{column}' has no unit{needed}: write it in the header like '{name} [{example}]' "
+                        f"or give it in the mapping like {mapped} or in the rig profile",
                         source=source, where=f"column '{column}'")
     if unit.lower() in _AMBIGUOUS:
         raise UnitError(f"column '{column}': unit {_AMBIGUOUS[unit.lower()]}", source=source,

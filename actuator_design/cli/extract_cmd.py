@@ -28,8 +28,10 @@ def command(
     profile: Optional[Path] = ProfileOption,
     sheet: Optional[str] = SheetOption,
     json_out: bool = JsonOption,
-    output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="points.csv",
-                                          help="Write the points as CSV (units in the column names)."),
+    output: Optional[Path] = typer.Option(
+        None, "--output", "-o", metavar="points.csv",
+        help="Write the active points as CSV that `fit` reads (units in the column names), and every point "
+             "with its diagnostics beside it as points.diagnostics.csv."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
     strict: bool = typer.Option(False, "--strict",
                                 help="Refuse (exit 3) a point that carries a warning, e.g. an explicit window "
@@ -45,11 +47,13 @@ def command(
     trial, protocol, window and diagnostics (noise, drift, passive force).
     """
     from actuator_design.outputs import check_output_path, write_text_atomic
-    from actuator_design.work.extract import ExtractSettings, extract_rigs, points_frame
+    from actuator_design.work.extract import ExtractSettings, diagnostics_frame, extract_rigs, points_frame
 
     paths, items = split_paths_and_map(rigfiles, map_items)
+    sidecar = None if output is None else output.with_name(f"{output.stem}.diagnostics{output.suffix or '.csv'}")
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
+        check_output_path(sidecar, inputs=paths, force=force)
     settings = ExtractSettings(at_length_m=None if at_length is None else at_length * 1e-3, strict=strict)
     rig_profile = profile_with_sheet(profile, sheet)
     extraction = extract_rigs(paths, protocol=protocol, window=window or None, format=format,
@@ -57,6 +61,7 @@ def command(
     points = extraction.points
     if output is not None:
         write_text_atomic(output, points_frame(points).to_csv(index=False, lineterminator="\n"))
+        write_text_atomic(sidecar, diagnostics_frame(points).to_csv(index=False, lineterminator="\n"))
     if json_out:
         emit_json({"sources": [str(p) for p in paths], "protocol": protocol, **extraction.to_dict()})
         return
@@ -66,7 +71,8 @@ def command(
     for line in legend + _levels_lines(points) + _evidence_lines(extraction):
         out.print(line, markup=False)
     if output is not None:
-        out.print(f"wrote {output}")
+        out.print(f"wrote {output} (the active points, which `fit` reads) and {sidecar} (every point with its "
+                  "diagnostics)", markup=False)
 
 
 def _levels_lines(points) -> list[str]:

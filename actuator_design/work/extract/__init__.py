@@ -16,6 +16,7 @@ from actuator_design.domain.points import BenchPoint, Extraction, SkippedTrial
 from actuator_design.work.extract.points import (
     PROTOCOL_CHOICES,
     ExtractSettings,
+    diagnostics_frame,
     extract_rigs,
     extract_table,
     points_frame,
@@ -23,5 +24,6 @@ from actuator_design.work.extract.points import (
     points_from_table,
 )
 
-__all__ = ["BenchPoint", "Extraction", "ExtractSettings", "PROTOCOL_CHOICES", "SkippedTrial", "extract_rigs",
+__all__ = ["BenchPoint", "Extraction", "ExtractSettings", "PROTOCOL_CHOICES", "SkippedTrial", "diagnostics_frame",
+           "extract_rigs",
            "extract_table", "points_frame", "points_from_rigs", "points_from_table"]

@@ -300,20 +300,67 @@ def points_from_rigs(paths, **options) -> tuple[BenchPoint, ...]:
     return extract_rigs(paths, **options).points
 
 
-def points_frame(points):
-    """The points as a pandas DataFrame with unit-carrying column names (for ``-o points.csv``)."""
-    import json
+#: Activation units written in kPa at the file edge (SI inside).
+_ACTIVATION_EDGE = {"Pa": ("kPa", 1e-3)}
 
+
+def _activation_column(points) -> tuple[str, float] | None:
+    """(column name with unit, factor from SI) of the points' activation, None when any lacks one."""
+    units = {p.activation_unit for p in points}
+    if not points or any(p.activation is None for p in points) or len(units) != 1:
+        return None
+    unit = units.pop()
+    edge, factor = _ACTIVATION_EDGE.get(unit, (unit, 1.0))
+    return (f"activation [{edge}]" if edge else "activation"), factor
+
+
+def points_frame(points):
+    """The *active* points as a table ``fit`` reads back (``extract -o points.csv``; units in the names).
+
+    Columns: ``source, trial, protocol, window_start [s], window_end [s], length [mm], force [N],
+    velocity [mm/s]``, ``activation [kPa]`` (or its drive's unit; left out when a point has none),
+    ``total_force [N], passive_force [N]`` and ``evidence``. Passive holds are left out, as in the
+    fits (their force is the ``passive_force`` of the active points); every point with its
+    diagnostics is in :func:`diagnostics_frame`.
+    """
+    import pandas as pd
+
+    active = [p for p in points if p.role == "active"]
+    activation = _activation_column(active)
+    rows = []
+    for p in active:
+        row = {"source": p.source, "trial": p.trial, "protocol": p.protocol, "window_start [s]": p.window_s[0],
+               "window_end [s]": p.window_s[1], "length [mm]": p.length_m * 1e3, "force [N]": p.force_n,
+               "velocity [mm/s]": p.velocity_m_s * 1e3}
+        if activation is not None:
+            row[activation[0]] = p.activation * activation[1]
+        row.update({"total_force [N]": p.total_force_n, "passive_force [N]": p.passive_force_n,
+                    "evidence": p.evidence})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _flat(key: str, value) -> dict:
+    """One diagnostic as columns: a pair ``[a, b]`` as ``key_from``/``key_to``, other lists joined."""
+    if isinstance(value, (list, tuple)):
+        if len(value) == 2:
+            return {f"{key}_from": value[0], f"{key}_to": value[1]}
+        return {key: "; ".join(map(str, value))}
+    return {key: value}
+
+
+def diagnostics_frame(points):
+    """Every point (passive holds included) with its role, detection, evidence, warnings and one column per
+    diagnostic (keys carry their unit: ``force_noise_n``, ``release_s``); the sidecar of ``extract -o``."""
     import pandas as pd
 
     rows = []
     for p in points:
         d = p.to_dict()
-        rows.append({"source": d["source"], "trial": d["trial"], "protocol": d["protocol"], "role": d["role"],
-                     "window_start_s": d["window_s"][0], "window_end_s": d["window_s"][1],
-                     "length [mm]": d["length_mm"], "force [N]": d["force_n"],
-                     "velocity [mm/s]": d["velocity_mm_s"],
-                     "activation": d["activation"], "activation_unit": d["activation_unit"],
-                     "total_force [N]": d["total_force_n"], "passive_force [N]": d["passive_force_n"],
-                     "detection": d["detection"], "diagnostics": json.dumps(d["diagnostics"], allow_nan=False)})
+        row = {"source": d["source"], "trial": d["trial"], "protocol": d["protocol"], "role": d["role"],
+               "detection": d["detection"], "evidence": d["evidence"], "warnings": " | ".join(d["warnings"]),
+               "activation": d["activation"], "activation_unit": d["activation_unit"]}
+        for key, value in d["diagnostics"].items():
+            row.update(_flat(key, value))
+        rows.append(row)
     return pd.DataFrame(rows)

@@ -182,7 +182,7 @@ def _check_profile_units(profile: RigProfile, *, source) -> None:
     for column, spec in profile.columns.items():
         if spec.unit is None or column in tidy.UNITLESS:
             continue
-        unit = units_mod.parse_unit(spec.unit, column=column, source=source)
+        unit = units_mod.parse_unit(spec.unit, column=column, source=source, needs=column)
         if column in tidy.SI_UNITS:
             units_mod.check_dimension(unit, tidy.SI_UNITS[column], column=column, source=source)
 
@@ -479,7 +479,7 @@ def resolve(source: RigSource, *, mapping=None, profile=None) -> MappingPlan:
                                     sign, origin))
             continue
         label = f"{name} (mapped to {column})" if name != column else column
-        unit = units_mod.parse_unit(unit_text, column=label, source=source.path)
+        unit = units_mod.parse_unit(unit_text, column=label, source=source.path, needs=column, header=name)
         if column in tidy.SI_UNITS:
             si_unit = tidy.SI_UNITS[column]
             units_mod.check_dimension(unit, si_unit, column=label, source=source.path)
