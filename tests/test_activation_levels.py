@@ -85,3 +85,22 @@ def test_profile_levels_reach_the_fit(tmp_path, capsys):
     assert main(["fit", str(iso), "--lo", "300", "--profile", str(profile), "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert len(doc["activation"]["levels"]) == 1     # every hold joins the one nominal level
+
+
+@pytest.mark.parametrize("variant", ["bare", "damped"])
+def test_campaign_force_length_fits_are_kept_at_every_level(variant, capsys):
+    """A force-velocity failure at a lower level (one release-length hold, no releases) keeps that
+    level's force-length fit: the same k1, k2, k3 as fitting the holds alone."""
+    iso = str(data_file("bench", f"mckibben_{variant}_isometric.csv"))
+    qr = str(data_file("bench", f"mckibben_{variant}_quick_release.tdms"))
+    assert main(["fit", iso, qr, "--lo", "300", "--json"]) == 0
+    both = json.loads(capsys.readouterr().out)
+    assert main(["fit", iso, "--lo", "300", "--json"]) == 0
+    holds = json.loads(capsys.readouterr().out)
+    assert len(both["activation"]["levels"]) == len(holds["activation"]["levels"]) == 3
+    for a, b in zip(both["activation"]["levels"], holds["activation"]["levels"]):
+        assert a["force_length"] is not None
+        for key in ("k1", "k2", "k3"):
+            assert a["force_length"][key] == pytest.approx(b["force_length"][key], rel=1e-9)
+    assert [lv["force_velocity"] is not None for lv in both["activation"]["levels"]] == [False, False, True]
+    assert sum("force-velocity not fitted" in n for n in both["notes"]) == 2

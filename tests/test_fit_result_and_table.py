@@ -135,4 +135,5 @@ def test_failure_at_a_lower_level_is_a_note():
     table.loc[low & (table["velocity"] == 0), "force"] = 4000.0 * (table["length"] - 0.02) ** 2
     report = fit_table(table, law="force-length")
     assert report.levels[0].force_length is None and not math.isnan(report.force_length.k1)
-    assert any(n.startswith("activation 200000: not fitted: force-length data is not concave") for n in report.notes)
+    assert any(n.startswith("activation 200000: force-length not fitted: force-length data is not concave")
+               for n in report.notes)

@@ -20,7 +20,8 @@ Rules
   level counts as maximal: its fits are the report's ``force_length``/``force_velocity`` (the ones
   ``check`` scores). ``lo`` applies to every level (it is geometry); ``f0``, ``v_lo`` and the bounds
   apply to the maximal level only (the envelope describes maximal activation), lower levels fit F0
-  and take VLo = V0. A failed fit at a lower level becomes a note; at the maximal level it raises.
+  and take VLo = V0. Below the maximal level a part (force-length or force-velocity) that fails
+  becomes a note and the other part is kept; at the maximal level a failure raises.
 * The ``trial`` and ``time`` columns are not used by the fits. Duplicated rows count as separate
   samples.
 
@@ -247,15 +248,12 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
             fl, fv = _fit_level(acc, members.tolist() if has_activation else [math.nan], want_fl, want_fv,
                                 lo=lo, f0=f0 if maximal else None, v_lo=v_lo if maximal else None,
                                 bounds=bounds if maximal else None, activation=activation, source=source,
-                                notes=notes, label=label)
+                                notes=notes, label=label, maximal=maximal)
         except ActuatorDesignError as exc:
-            if maximal:
-                if label:
-                    raise type(exc)(f"{label} (maximal): {exc.message}", source=exc.source,
-                                    where=exc.where) from exc
-                raise
-            notes.append(f"{label}: not fitted: {exc.message}")
-            fl = fv = None
+            if label:
+                raise type(exc)(f"{label} (maximal): {exc.message}", source=exc.source,
+                                where=exc.where) from exc
+            raise
         levels.append(LevelFit(activation if activation is not None else math.nan, fl, fv))
     top = levels[-1]
     if has_activation:
@@ -265,7 +263,10 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
                      None if source is None else str(source), tuple(notes))
 
 
-def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activation, source, notes, label):
+def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activation, source, notes, label,
+               maximal):
+    """The force-length and force-velocity fits of one level. Below the maximal level a part that
+    fails becomes a note and the other part is kept; at the maximal level the failure is raised."""
     prefix = f"{label}: " if label else ""
     fl = fv = None
     key_members = [float(m) for m in members]
@@ -274,22 +275,38 @@ def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activati
         if stats is None:
             notes.append(f"{prefix}force-length not fitted: no isometric rows")
         else:
-            fl = solve_force_length(stats, lo=lo, f_lo=f0, bounds=bounds, activation=activation, source=source)
+            try:
+                fl = solve_force_length(stats, lo=lo, f_lo=f0, bounds=bounds, activation=activation, source=source)
+            except ActuatorDesignError as exc:
+                if maximal:
+                    raise
+                notes.append(f"{prefix}force-length not fitted: {exc.message}")
     if want_fv:
-        samples = _fv_samples(acc, key_members)
-        if samples is None:
-            notes.append(f"{prefix}force-velocity not fitted: no velocity rows")
-        else:
-            V, F, L = samples
-            lo_known = lo if lo is not None else (fl.lo_m if fl is not None else None)
-            if lo_known is not None and np.isfinite(L).all():
-                far_isometric = (np.abs(V) <= acc.isometric_velocity) & (np.abs(L / lo_known - 1) > FV_LENGTH_WINDOW)
-                if far_isometric.any():
-                    notes.append(f"{prefix}{int(far_isometric.sum())} isometric rows farther than 2% from Lo "
-                                 "were left out of the force-velocity fit")
-                    V, F = V[~far_isometric], F[~far_isometric]
-            fv = fit_force_velocity(V, F, f0=f0, v_lo=v_lo, bounds=bounds, activation=activation, source=source)
+        try:
+            fv = _fit_level_velocity(acc, key_members, fl, lo=lo, f0=f0, v_lo=v_lo, bounds=bounds,
+                                     activation=activation, source=source, notes=notes, prefix=prefix)
+        except ActuatorDesignError as exc:
+            if maximal:
+                raise
+            notes.append(f"{prefix}force-velocity not fitted: {exc.message}")
     return fl, fv
+
+
+def _fit_level_velocity(acc, key_members, fl, *, lo, f0, v_lo, bounds, activation, source, notes, prefix):
+    """Hill's law at one level (isometric rows far from Lo left out); None without velocity rows."""
+    samples = _fv_samples(acc, key_members)
+    if samples is None:
+        notes.append(f"{prefix}force-velocity not fitted: no velocity rows")
+        return None
+    V, F, L = samples
+    lo_known = lo if lo is not None else (fl.lo_m if fl is not None else None)
+    if lo_known is not None and np.isfinite(L).all():
+        far_isometric = (np.abs(V) <= acc.isometric_velocity) & (np.abs(L / lo_known - 1) > FV_LENGTH_WINDOW)
+        if far_isometric.any():
+            notes.append(f"{prefix}{int(far_isometric.sum())} isometric rows farther than 2% from Lo "
+                         "were left out of the force-velocity fit")
+            V, F = V[~far_isometric], F[~far_isometric]
+    return fit_force_velocity(V, F, f0=f0, v_lo=v_lo, bounds=bounds, activation=activation, source=source)
 
 
 def _note_maximal(levels, notes, unit):
