@@ -159,3 +159,17 @@ def test_work_loop_beside_a_tetanus_is_skipped_not_fatal(tmp_path):
     assert [p.protocol for p in extraction.points] == ["isometric"]
     assert [s.protocol for s in extraction.skipped] == ["work loop"]
     assert "Sine Wave at 0.5 s" in extraction.skipped[0].evidence
+
+
+def test_extraction_reports_itself(short_tetanus):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    extraction = extract_rigs(short_tetanus)
+    assert repr(extraction) == "Extraction(1 points, 0 trials skipped)"
+    assert "protocol array: Stimulus-Tetanus at 0.1 s" in extraction.report()
+    assert extraction._repr_html_().startswith("<pre>Extraction(1 points")
+    assert extraction.to_dict()["schema_version"] == 1
+    frame = extraction.to_frame()
+    assert frame.loc[0, "force_n"] == extraction.points[0].force_n and frame.loc[0, "protocol"] == "isometric"
+    assert extraction.plot().get_xlabel() == "length [mm]"

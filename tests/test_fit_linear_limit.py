@@ -112,6 +112,7 @@ def test_terminal_and_report_name_the_linear_limit(damped_files, tmp_path, capsy
     page = (tmp_path / "damped.html").read_text(encoding="utf-8")
     text = html.unescape(re.sub(r"<[^>]+>", " ", re.sub(r"<(svg|style).*?</\1>", "", page, flags=re.S)))
     assert "linear limit (Hill's law does not apply)" in text and "Hill's law does not apply: the data are concave" in text
+    assert "How each trial's protocol was decided" in text and "file metadata: Test type = 'Isometric holds'" in text
     assert not re.search(r"\d\.\d+e\+\d", text)
 
 

@@ -158,8 +158,9 @@ class Extraction:
         return f"Extraction({len(self.points)} points, {len(self.skipped)} trials skipped)"
 
     def to_dict(self) -> dict:
-        """JSON-ready: ``points`` and ``skipped`` (each as its own ``to_dict``)."""
-        return {"points": [p.to_dict() for p in self.points], "skipped": [s.to_dict() for s in self.skipped]}
+        """JSON-ready (what ``extract --json`` prints): ``schema_version``, ``points`` and ``skipped``."""
+        return {"schema_version": 1, "points": [p.to_dict() for p in self.points],
+                "skipped": [s.to_dict() for s in self.skipped]}
 
     def report(self) -> str:
         """Plain text: one line per point (trial, protocol, force, velocity, evidence) and per skipped trial."""

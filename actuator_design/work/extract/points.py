@@ -150,8 +150,8 @@ def _context(trial, auto_trials):
 
 def _one_point(kind, evidence, data, trial, rate, table, settings, source, unit, context):
     """The point of one trial, with its evidence (dispatch to the extractor of ``kind``)."""
-    if kind == "isometric" and trial.stimulus is not None or (
-            kind == "isometric" and not trial.explicit and trial.detection == "stim channel"):
+    stimulated_trial = not trial.explicit and (trial.stimulus is not None or trial.detection == "stim channel")
+    if kind == "isometric" and stimulated_trial:
         return stimulated.extract_stimulated(data, trial, rate, source=source, activation_unit=unit,
                                              evidence=evidence)
     if kind == "isometric":
@@ -218,8 +218,18 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
     auto_trials = _auto_trials(table, source) if window else []
     fallback = (profile_protocol, f"rig profile: protocol = '{profile_protocol}'") if profile_protocol \
         else metadata_protocol(meta.get("header"))
-    time = table["time"].to_numpy(dtype=float)
-    rate = _rate(table, time, source)
+    iso, others, skipped = _extract_trials(table, trials, auto_trials, protocol, fallback, settings, source)
+    if not iso and not others and skipped:
+        raise ValidationError(skipped[0].reason, source=source)
+    iso = isometric.subtract_passive(isometric.assign_roles(iso, settings.passive_fraction))
+    index = {t.trial: k for k, t in enumerate(trials)}
+    return Extraction(tuple(sorted(iso + others, key=lambda p: index[p.trial])), tuple(skipped))
+
+
+def _extract_trials(table, trials, auto_trials, protocol, fallback, settings, source):
+    """Isometric points, other points and skipped trials of ``trials`` (evidence decided per trial)."""
+    meta = table.attrs.get("actuator_design") or {}
+    rate = _rate(table, table["time"].to_numpy(dtype=float), source)
     arrays = {c: table[c].to_numpy(dtype=float) for c in ("time", "length", "force", "activation") if c in table}
     unit = meta.get("activation_unit") if "activation" in table else None
     iso, others, skipped = [], [], []
@@ -238,11 +248,7 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
         if point.warnings and settings.strict:
             raise ValidationError(f"trial {trial.trial} refused under strict: {point.warnings[0]}", source=source)
         (iso if point.protocol == "isometric" else others).append(point)
-    if not iso and not others and skipped:
-        raise ValidationError(skipped[0].reason, source=source)
-    iso = isometric.subtract_passive(isometric.assign_roles(iso, settings.passive_fraction))
-    index = {t.trial: k for k, t in enumerate(trials)}
-    return Extraction(tuple(sorted(iso + others, key=lambda p: index[p.trial])), tuple(skipped))
+    return iso, others, skipped
 
 
 def _auto_trials(table, source):
