@@ -11,7 +11,7 @@ import numpy as np
 
 GENERATOR = Path(__file__).resolve().parents[1] / "data" / "tools" / "generate_bench.py"
 #: Lengthening speed of the re-stretch ramp [m/s] and the hold after it [s].
-RESTRETCH_M_S, SETTLE_S = 0.25, 0.3
+RESTRETCH_M_S, SETTLE_S = 0.1, 0.05
 TRIGGER_S = 0.01
 
 

@@ -8,15 +8,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from actuator_design.work.extract import extract_rigs
+from actuator_design.work.extract import extract_rigs, isotonic
 import release_fixtures as rf
 
 VARIANTS = ("bare", "damped")
 #: Stated tolerances (as for the bundled campaign, tests/test_extract_campaign.py): hold force within
-#: 0.3 N (noise 0.25 N over 200 samples; the load-cell offset is added to the truth); velocity within
+#: 0.1 N (noise 0.25 N over a 0.2 s window of 200 samples: 0.018 N; the load-cell offset is added to
+#: the truth), the window at least 0.1 s long; velocity within
 #: 5 % (bare: inertia while it speeds up) or 1 % (damped) of the true quasi-steady velocity at the
 #: point's length; force within 4 N (bare) / 2 N (damped) of load + offset.
-HOLD_TOL_N = 0.3
+HOLD_TOL_N = 0.1
 VELOCITY_REL_TOL = {"bare": 0.05, "damped": 0.01}
 LOAD_TOL_N = {"bare": 4.0, "damped": 2.0}
 
@@ -54,11 +55,12 @@ def test_hold_force_is_the_steady_force_just_before_the_release(recording):
         d = p.diagnostics
         assert d["isometric_force_n"] == pytest.approx(row["hold_force_n"] + offset, abs=HOLD_TOL_N)
         h0, h1 = d["hold_window_s"]
-        assert row["release_s"] - 0.25 < h0 < h1 < row["release_s"]
+        assert row["release_s"] - 0.25 < h0 < h1 < row["release_s"] and h1 - h0 >= 0.1
         if k:
             previous_restretch_end = truth[k - 1]["release_s"] + 0.25
             assert h0 > previous_restretch_end
-        assert d["release_s"] == pytest.approx(row["release_s"], abs=0.003)
+        # the Savitzky-Golay velocity rises up to half its span before the trigger
+        assert d["release_s"] == pytest.approx(row["release_s"], abs=isotonic.SPAN_S / 2)
 
 
 def test_velocity_over_the_constant_force_phase_only(recording):

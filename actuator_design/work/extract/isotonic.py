@@ -5,7 +5,8 @@ The muscle is held isometric, then released against a constant load. Shortening 
 the force smoothing span only ``SPAN_S`` (a release lasts tens of milliseconds).
 
 - **Release**: the first sustained run of ``v`` above a threshold (5 times the velocity noise of the
-  hold, and at least 1 mm/s).
+  hold, and at least 1 mm/s), searched from the trigger when the trial was found from one (the samples
+  before it are the previous trial's tail and this trial's hold).
 - **Shortening phase**: inside that run, from the first to the last sample faster than
   ``FAST_FRACTION`` of the run's fastest shortening; it ends where shortening ends (the muscle
   reaching the length where it carries the load, or a stop), not where the velocity first dips into
@@ -16,7 +17,8 @@ the force smoothing span only ``SPAN_S`` (a release lasts tens of milliseconds).
   A velocity that drifts by more than ``MAX_VELOCITY_DRIFT`` of its mean over the window is a warning.
 - **Hold force** (``isometric_force_n``): the mean over the steady window *just before* the release:
   walking back from ``GUARD_S`` before the release while the smoothed force stays within the plateau
-  band of its level there and the length does not move, for at most ``HOLD_S``. It never reaches into
+  band of its level there and the length does not move (velocity within 5 robust standard deviations
+  of the pre-release part, and at least 1 mm/s), for at most ``HOLD_S``. It never reaches into
   a previous trial (its re-stretch ramp or its shortened tail moves the length or the force).
 
 A McKibben's static force falls as it shortens, so its velocity keeps changing slowly: the window is
@@ -49,12 +51,15 @@ GUARD_S, HOLD_S = 0.02, 0.2
 MAX_VELOCITY_DRIFT = 0.1
 
 
-def release_index(v: np.ndarray, rate_hz: float, label: str, source) -> tuple[int, int, float]:
-    """Start and end of the first sustained shortening run, and the velocity threshold used."""
-    hold = v[: max(10, len(v) // 10)]
+def release_index(v: np.ndarray, rate_hz: float, label: str, source, after: int = 0) -> tuple[int, int, float]:
+    """Start and end of the first sustained shortening run from ``after`` (the trigger of a stimulus-
+    or protocol-found trial: what precedes it belongs to the previous trial), and the threshold used
+    (5 times the velocity noise of the hold just before ``after``, or of the trial's first tenth)."""
+    span = max(10, len(v) // 10)
+    hold = v[after - span:after] if after >= span else v[:span]
     threshold = max(5.0 * float(np.std(hold)), MIN_VELOCITY_M_S)
     need = max(5, int(0.005 * rate_hz))
-    moving = [(a, b) for a, b in runs(v > threshold) if b - a >= need]
+    moving = [(a + after, b + after) for a, b in runs(v[after:] > threshold) if b - a >= need]
     if not moving:
         raise ValidationError(f"trial {label} never shortens: velocity stays below {threshold * 1e3:.3g} mm/s; "
                               "it is not an isotonic release (choose --protocol isometric)", source=source)
@@ -77,7 +82,8 @@ def hold_window(t, force, length, r0: int, rate_hz: float) -> tuple[int, int]:
     level = float(np.median(fs[h1 - tail:h1]))
     tol = plateau_tolerance(level, noise_level(force[:h1]))
     v = -derivative(length[:h1], rate_hz, SPAN_S) if h1 >= 5 else np.zeros(h1)
-    still = (np.abs(fs - level) <= tol) & (np.abs(v) <= max(MIN_VELOCITY_M_S, 5 * noise_level(v) + 1e-12))
+    spread = 1.4826 * float(np.median(np.abs(v - np.median(v)))) if h1 else 0.0   # robust: the hold is most of it
+    still = (np.abs(fs - level) <= tol) & (np.abs(v) <= max(MIN_VELOCITY_M_S, 5.0 * spread))
     moved = np.flatnonzero(~still[:h1])
     h0 = int(moved[-1]) + 1 if moved.size else 0
     return max(h0, h1 - int(HOLD_S * rate_hz), 0) if h1 - h0 >= 3 else max(h1 - 3, 0), h1
@@ -134,7 +140,8 @@ def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activati
         i0, i1 = trial.active_start - trial.start, trial.active_stop - trial.start
         extra = {"release_s": None, "isometric_force_n": None}
     else:
-        r0, r1, threshold = release_index(v, rate_hz, label, source)
+        after = trial.active_start - trial.start if trial.detection in ("stim channel", "protocol array") else 0
+        r0, r1, threshold = release_index(v, rate_hz, label, source, after=max(after - int(GUARD_S * rate_hz), 0))
         s0, s1 = shortening_phase(v, r0, r1, rate_hz)
         i0, i1, tol, sigma = _constant_force_window(force, fs, r0, s1, rate_hz, window_s, min_window_s, label,
                                                     source)
