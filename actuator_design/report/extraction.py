@@ -110,7 +110,8 @@ def extraction_table(assessment: Assessment) -> Table | None:
                   "Activation", "Noise / drift [N]"), tuple(rows),
                  widths=(2.2, 1.5, 1.3, 1.0, 0.9, 1.0, 1.0, 1.1),
                  note="Force: active force, with the passive force at the same length subtracted where a passive "
-                      "hold was recorded. Velocity: shortening positive.")
+                      "hold was recorded, or the pre-stimulus baseline of a twitch or tetanus (whose force is "
+                      "its plateau, or its peak when it reaches none). Velocity: shortening positive.")
 
 
 def evidence_table(assessment: Assessment) -> Table | None:
