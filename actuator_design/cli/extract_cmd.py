@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import List, Optional
 
@@ -23,42 +24,78 @@ def command(
     profile: Optional[Path] = o.ProfileOption,
     sheet: Optional[str] = o.SheetOption,
     json_out: bool = JsonOption,
-    output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="points.csv",
-                                          help="Write the points as CSV (units in the column names)."),
+    output: Optional[Path] = typer.Option(
+        None, "--output", "-o", metavar="points.csv",
+        help="Write the active points as CSV that `fit` reads (units in the column names), and every point "
+             "with its diagnostics beside it as points.diagnostics.csv."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
+    strict: bool = typer.Option(False, "--strict",
+                                help="Refuse (exit 3) a point that carries a warning, e.g. an explicit window "
+                                     "over an unsteady force."),
 ) -> None:
     """Extract steady-state points (isometric plateaus, quick-release and ramp velocities) from rig files.
 
     Trials come from the trial column, the Aurora protocol array or the stim channel; --window overrides.
-    Each point keeps its file, trial, protocol, window and diagnostics (noise, drift, passive force).
+    Each trial's protocol is decided from evidence: --protocol or the profile, then the recording's
+    protocol metadata (DMC Stimulus-Twitch/-Tetanus/-Train, Sine Wave, Ramp), then its signals; the
+    evidence is printed under the table. Twitches and tetani give their peak (or plateau) minus the
+    pre-stimulus baseline; work loops are recognized and listed as skipped. Each point keeps its file,
+    trial, protocol, window and diagnostics (noise, drift, passive force).
     The extraction is the one `fit` and `report` run.
     """
     from actuator_design.cli.rig_options import split_paths_and_map
     from actuator_design.csvcells import frame_to_csv
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.bench_fit import extract_points
-    from actuator_design.work.extract import points_frame
+    from actuator_design.work.extract import diagnostics_frame, points_frame
     from actuator_design.work.options import PipelineOptions
 
     paths, items = split_paths_and_map(rigfiles, map_items)
     options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length))
+                              extract=replace(o.extract_options(protocol, window, at_length), strict=strict))
+    sidecar = None if output is None else output.with_name(f"{output.stem}.diagnostics{output.suffix or '.csv'}")
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
-    points = extract_points(paths, options)
+        check_output_path(sidecar, inputs=paths, force=force)
+    extraction = extract_points(paths, options)
+    points = extraction.points
     if output is not None:
         write_text_atomic(output, frame_to_csv(points_frame(points)))
+        write_text_atomic(sidecar, frame_to_csv(diagnostics_frame(points)))
     if json_out:
-        emit_json({"sources": [str(p) for p in paths], "protocol": protocol,
-                   "points": [p.to_dict() for p in points]})
+        emit_json({"sources": [str(p) for p in paths], "protocol": protocol, **extraction.to_dict()})
         return
     table, legend = _points_table(points)
     out = console()
     out.print(table)
-    for line in legend:
+    for line in legend + _levels_lines(points) + _evidence_lines(extraction):
         out.print(line, markup=False)
     if output is not None:
-        out.print(f"wrote {output}")
+        out.print(f"wrote {output} (the active points, which `fit` reads) and {sidecar} (every point with its "
+                  "diagnostics)", markup=False)
+
+
+def _levels_lines(points) -> list[str]:
+    """``activation levels (3): 200 kPa × 5 points, ...`` of the active points that carry an activation."""
+    from actuator_design.work.fitting.table import level_summary
+
+    active = [p for p in points if p.role == "active" and p.activation is not None]
+    if not active:
+        return []
+    unit = active[0].activation_unit
+    levels = level_summary([p.activation for p in active])
+    return [f"activation levels ({len(levels)}): "
+            + ", ".join(f"{activation_text(value, unit)} × {count} point(s)" for value, count in levels)]
+
+
+def _evidence_lines(extraction) -> list[str]:
+    """Per trial: what its protocol was decided from, its warnings; then the skipped trials."""
+    lines = []
+    for p in extraction.points:
+        lines.append(f"trial {p.trial}: {p.protocol} from {p.evidence or p.detection}")
+        lines.extend(f"  warning: {w}" for w in p.warnings)
+    lines.extend(f"skipped: {s.reason}" for s in extraction.skipped)
+    return lines
 
 
 _COLUMNS = (("trial", "left"), ("protocol", "left"), ("role", "left"), ("window\n[s]", "left"),

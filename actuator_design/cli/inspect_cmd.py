@@ -12,7 +12,7 @@ from actuator_design.cli.rig_options import (
     MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
 )
 from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
-from actuator_design.formatting import fmt
+from actuator_design.formatting import fmt, labelled_values_text
 
 
 def command(
@@ -79,10 +79,12 @@ def _print_human(info: dict) -> None:
     if info["protocol"]:
         protocol = Table(title="Protocol", title_justify="left")
         for col in ("wait [s]", "action", "port", "parameters"):
-            protocol.add_column(escape(col), no_wrap=True)
+            protocol.add_column(escape(col), no_wrap=col != "parameters")
         for step in info["protocol"]:
             protocol.add_row(fmt(step.get("wait_s")), escape(step.get("action") or ""),
-                             escape(step.get("port") or ""), escape(step.get("parameters") or ""))
+                             escape(step.get("port") or ""),
+                             escape(labelled_values_text(step.get("parameter_labels"))
+                                    or step.get("parameters") or ""))
         out.print(protocol)
     for note in info["notes"]:
         out.print(escape(f"  note: {note}"))

@@ -113,12 +113,17 @@ class ForceVelocityParameters:
     valid_range : tuple of float or None
         ``(v_min, v_max)`` [V/VLo] of the concentric curve the constants rest on (a fit's measured
         velocities, from ``v = 0`` where ``f = 1`` by normalization); None means unrestricted.
+    linear_limit : str or None
+        Set (to the finding that says so) when the constants are a fit's *linear limit*: ``a_rel`` and
+        ``b_rel`` then only represent the line ``f = 1 - (a_rel/b_rel) v`` (their ratio is the slope),
+        and the criteria on them fail with this text instead of a margin.
     """
 
     a_rel: float
     b_rel: float
     eccentric_asymptote: float | None = None
     valid_range: tuple[float, float] | None = None
+    linear_limit: str | None = None
 
     def __post_init__(self):
         for name in ("a_rel", "b_rel"):
@@ -131,6 +136,10 @@ class ForceVelocityParameters:
     def to_dict(self) -> dict:
         """``{"kind": "parametric", "a_rel": …, "b_rel": …, "eccentric_asymptote": … or None,
         "valid_range": [v_min, v_max] or None}``."""
+        if self.linear_limit:
+            return {"kind": "parametric", "a_rel": None, "b_rel": None, "linear_limit": self.linear_limit,
+                    "slope": self.a_rel / self.b_rel, "eccentric_asymptote": self.eccentric_asymptote,
+                    "valid_range": _range_dict(self.valid_range)}
         return {"kind": "parametric", "a_rel": self.a_rel, "b_rel": self.b_rel,
                 "eccentric_asymptote": self.eccentric_asymptote,
                 "valid_range": _range_dict(self.valid_range)}
@@ -208,6 +217,22 @@ class SampledCurve:
                 "range": [float(self.x[0]), float(self.x[-1])], "source": self.source,
                 "scales": dict(self.scales),
                 "samples": [[float(a), float(b)] for a, b in zip(self.x, self.f)]}
+
+
+def linear_limit_parameters(v0, v_lo, findings, eccentric_asymptote, valid_range) -> "ForceVelocityParameters":
+    """The force-velocity part of a fit whose Hill solution is its linear limit ``f = 1 - (VLo/V0) v``.
+
+    Represented by ``b_rel = LINEAR_LIMIT_REPRESENTATION`` and ``a_rel = b_rel VLo/V0`` (the ratio is
+    the slope), with the fit's finding as ``linear_limit``. ``v0`` and ``v_lo`` in one unit (``v_lo``
+    None: VLo is V0).
+    """
+    from actuator_design.domain.fit_parts import LINEAR_LIMIT_REPRESENTATION
+
+    slope = 1.0 if v_lo is None else float(v_lo) / float(v0)
+    text = next(iter(findings or ()), "Hill's law does not apply: the fit is its linear limit")
+    return ForceVelocityParameters(LINEAR_LIMIT_REPRESENTATION * slope, LINEAR_LIMIT_REPRESENTATION,
+                                   eccentric_asymptote=eccentric_asymptote, valid_range=valid_range,
+                                   linear_limit=text)
 
 
 def _finite_range(value) -> tuple[float, float] | None:
@@ -313,9 +338,11 @@ class Candidate:
         if fv is not None:
             measured = _finite_range(fv.velocity_range)
             asymptote = None if fv.eccentric is None else fv.eccentric.asymptote
-            parts["force_velocity"] = ForceVelocityParameters(
-                fv.a_rel, fv.b_rel, eccentric_asymptote=asymptote,
-                valid_range=(0.0, measured[1]) if measured is not None and measured[1] > 0 else None)
+            valid = (0.0, measured[1]) if measured is not None and measured[1] > 0 else None
+            parts["force_velocity"] = (
+                linear_limit_parameters(fv.refined.v0_m_s, fv.v_lo_m_s, fv.findings, asymptote, valid)
+                if fv.linear_limit else
+                ForceVelocityParameters(fv.a_rel, fv.b_rel, eccentric_asymptote=asymptote, valid_range=valid))
             _set_scale(scales, "f0_n", fv.refined.f0_n, 1.0)
             _set_scale(scales, "v0_mm_s", fv.refined.v0_m_s, 1e3)
         return cls(name=name, sources=tuple(str(s) for s in sources), scales=scales,

@@ -20,8 +20,19 @@ def _extras(fit: dict) -> list[Line]:
         out.append(Line("95% intervals: " + ", ".join(f"{p} [{fmt(lo)}, {fmt(hi)}]"
                                                      for p, (lo, hi) in fit["ci95"].items())))
     out.extend(Line(w, "warning") for w in fit["warnings"])
+    out.extend(Line(f"finding: {f}", "fail") for f in fit.get("findings") or ())
     out.extend(Line(f"note: {n}", "note") for n in fit["notes"])
     return out
+
+
+def _levels_line(levels: list, unit: str | None) -> str:
+    """``Activation levels (3): 200 kPa (force-length n 5; force-velocity not fitted), ...``."""
+    parts = []
+    for level in levels:
+        fits = [f"{name} n {level[key]['n']}" if level[key] is not None else f"{name} not fitted"
+                for key, name in (("force_length", "force-length"), ("force_velocity", "force-velocity"))]
+        parts.append(f"{activation_text(level['activation'], unit)} ({'; '.join(fits)})")
+    return f"Activation levels ({len(levels)}): " + ", ".join(parts)
 
 
 def _force_length(fl: dict, unit) -> list:
@@ -59,8 +70,7 @@ def fit_items(report) -> tuple:
     if fv is not None:
         items += _force_velocity(fv, unit)
     if doc["activation"] is not None:
-        levels = ", ".join(activation_text(level["activation"], unit) for level in doc["activation"]["levels"])
-        items.append(Line(f"Activation levels fitted: {levels}"))
+        items.append(Line(_levels_line(doc["activation"]["levels"], unit)))
     items.extend(Line(f"note: {n}", "note") for n in doc["notes"])
     if doc.get("points") is not None:
         items.append(Line(f"{len(doc['points'])} extracted points fitted (listed with --json or in -o FIT.json)"))

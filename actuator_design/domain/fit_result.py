@@ -39,8 +39,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from actuator_design.domain.fit_parts import (  # noqa: F401  (re-exported: the fit result's vocabulary)
-    MM, SCHEMA_VERSION, ActiveBound, EccentricFit, FitQuality, ForceLengthFit, ForceVelocityFit, HillSolution,
-    LevelFit, _num,
+    LINEAR_LIMIT_REL, LINEAR_LIMIT_REPRESENTATION, MM, SCHEMA_VERSION, ActiveBound, EccentricFit, FitQuality,
+    ForceLengthFit, ForceVelocityFit, HillSolution, LevelFit, _num,
 )
 from actuator_design.domain.presentation import Reporting
 from actuator_design.errors import InputFileError

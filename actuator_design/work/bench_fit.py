@@ -147,7 +147,7 @@ def _trace(table, trial, point, index: int, source: str) -> TrialTrace:
 
 
 def extract_recording(table, path: Path, options: PipelineOptions, first_index: int = 0):
-    """The extract stage for one recording: its points and the traces of their trials.
+    """The extract stage for one recording: its points, the trials that gave none, and their traces.
 
     Parameters
     ----------
@@ -156,26 +156,30 @@ def extract_recording(table, path: Path, options: PipelineOptions, first_index: 
     path : Path
         The file, named in points and messages.
     options : PipelineOptions
-        ``options.extract`` chooses the protocol and windows.
+        ``options.extract`` chooses the protocol and windows; the rig profile's ``protocol`` applies in
+        ``"auto"`` mode.
     first_index : int
         Index of the first point among all points of the run (traces refer to points by index).
 
     Returns
     -------
     tuple
-        ``(points, traces)``.
+        ``(extraction, traces)``: an :class:`~actuator_design.domain.points.Extraction` and the
+        :class:`~actuator_design.domain.assessment.TrialTrace` of each point's trial.
     """
-    from actuator_design.work.extract import points_from_table
+    from actuator_design.work.extract import extract_table
     from actuator_design.work.extract.trials import find_trials
+    from actuator_design.work.rigs.mapping import coerce_profile
 
-    extract = options.extract
-    found = points_from_table(table, protocol=extract.protocol, window=list(extract.window or ()) or None,
-                              settings=extract.settings(), source=str(path))
-    trials = {t.trial: t for t in find_trials(table, windows=list(extract.window or ()) or None,
-                                               source=str(path))}
+    extract, profile = options.extract, options.rig.profile
+    windows = list(extract.window or ()) or None
+    found = extract_table(table, protocol=extract.protocol, window=windows, settings=extract.settings(),
+                          source=str(path),
+                          profile_protocol=coerce_profile(profile).protocol if profile is not None else None)
+    trials = {t.trial: t for t in find_trials(table, windows=windows, source=str(path))}
     traces = [_trace(table, trials[p.trial], p, first_index + i, options.display(path))
-              for i, p in enumerate(found) if p.trial in trials]
-    return list(found), traces
+              for i, p in enumerate(found.points) if p.trial in trials]
+    return found, traces
 
 
 def _open(path: Path, options: PipelineOptions):
@@ -210,16 +214,20 @@ def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
 
     Returns
     -------
-    tuple of BenchPoint
+    Extraction
+        The points and the trials that gave none (work loops).
     """
+    from actuator_design.domain.points import Extraction
+
     options = options or PipelineOptions()
-    points: list = []
+    points, skipped = [], []
     for index, item in enumerate(paths):
         name, item = bench_item(item, index)
         table = _open(item, options).table() if isinstance(item, Path) else item
         found, _ = extract_recording(table, name, options, len(points))
-        points.extend(found)
-    return tuple(points)
+        points.extend(found.points)
+        skipped.extend(found.skipped)
+    return Extraction(tuple(points), tuple(skipped))
 
 
 def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
@@ -245,7 +253,7 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
     """
     options = options or PipelineOptions()
     items = [bench_item(p, i) for i, p in enumerate(paths)]
-    points, traces, streams, metadata = [], [], [], []
+    points, skipped, traces, streams, metadata = [], [], [], [], []
     columns: set = set()
     for name, item in items:
         stream = _open(item, options) if isinstance(item, Path) else None
@@ -254,7 +262,8 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
         columns.update(have)
         if "time" in have:
             found, found_traces = extract_recording(stream.table() if stream else item, name, options, len(points))
-            points.extend(found)
+            points.extend(found.points)
+            skipped.extend(found.skipped)
             traces.extend(found_traces)
         else:
             streams.append(stream.chunks if stream else [item])
@@ -269,6 +278,8 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
     display = _DisplaySample()
     report = _fit(display.tap(itertools.chain.from_iterable(sources)), options, source)
     report = _with_samples(report, points, options, source)
+    if skipped:
+        report = replace(report, notes=tuple(report.notes) + tuple(f"skipped: {s.reason}" for s in skipped))
     return BenchData(report, display.table(columns), tuple(traces), tuple(metadata))
 
 
@@ -278,9 +289,12 @@ def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
     becomes a note and the force-length part is kept, rather than failing the run or inventing a curve."""
     from actuator_design.work.fitting.table import fit_table
 
-    fit = options.fit
+    from actuator_design.work.rigs.mapping import nominal_levels
+
+    fit, profile = options.fit, options.rig.profile
     return fit_table(chunks, law=fit.law, lo=fit.lo_m, f0=fit.f0_n, v_lo=fit.v_lo_m_s, bounds=fit.bounds,
                      isometric_velocity=fit.isometric_velocity_m_s, source=source,
+                     levels=nominal_levels(profile) if profile is not None else None,
                      force_velocity_failure="note" if fit.law == "both" else "raise")
 
 

@@ -76,17 +76,20 @@ class ExtractOptions:
         Explicit windows, each ``"T0:T1"`` text [s], instead of detected trials.
     at_length_m : float or None
         Length [m] at which isovelocity ramps are evaluated (None: each ramp's mid-length).
+    strict : bool
+        Refuse a point that carries a warning (an explicit window over an unsteady force).
     """
 
     protocol: str = "auto"
     window: tuple | None = None
     at_length_m: float | None = None
+    strict: bool = False
 
     def settings(self):
         """The extraction thresholds (:class:`~actuator_design.work.extract.points.ExtractSettings`)."""
         from actuator_design.work.extract import ExtractSettings
 
-        return ExtractSettings(at_length_m=self.at_length_m)
+        return ExtractSettings(at_length_m=self.at_length_m, strict=self.strict)
 
     def __post_init__(self):
         if self.protocol not in PROTOCOLS:
