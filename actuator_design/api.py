@@ -92,7 +92,7 @@ def read_rig(path, *, reader: str | None = None, mapping=None, profile=None, she
 
 
 def extract(data, *, units: str | None = None, **options):
-    """Steady-state points of recordings (isometric plateaus, releases, ramps) as a DataFrame.
+    """Steady-state points of recordings (isometric plateaus, twitch and tetanus peaks, releases, ramps).
 
     Parameters
     ----------
@@ -103,11 +103,15 @@ def extract(data, *, units: str | None = None, **options):
     **options
         ``protocol`` (``"auto"``, ``"isometric"``, ``"isotonic"``, ``"isovelocity"``), ``window``
         (``["T0:T1", ...]`` [s]), ``at_length`` [m], and the rig options of :func:`read_rig`.
+
+    Returns
+    -------
+    Extraction
+        The points (``.points``, ``.to_frame()``) and the trials that gave none (work loops).
     """
     from actuator_design.work.bench_fit import extract_points
-    from actuator_design.work.extract import points_frame
 
-    return points_frame(extract_points(_inputs(data, units), _options(**options)))
+    return extract_points(_inputs(data, units), _options(**options))
 
 
 def fit(data, *, units: str | None = None, **options):

@@ -50,7 +50,7 @@ def test_band_at_resting_length_spans_the_literature_curves():
 def test_band_uses_only_rows_valid_at_each_length():
     band = get_envelope("klute2002").force_length_band
     human_at_07 = force_length(0.7, -13.43, 28.23, -13.96)
-    assert human_at_07 == pytest.approx(-0.7797, abs=1e-12)   # the artefact DESIGN.md warns about
+    assert human_at_07 == pytest.approx(-0.7797, abs=1e-12)   # the extrapolation artefact the README names
     lo, hi = band.at(0.7)
     # At 0.7 Lo only rat (0.7-1.2), frog (0.68-1.34) and the model (no range) are valid.
     expected = [force_length(0.7, -4.50, 8.95, -3.45), force_length(0.7, -6.79, 14.69, -6.88),

@@ -71,18 +71,20 @@ def test_the_api_check_and_assess_equal_the_cli_json(tmp_path, capsys):
         assert mine[key] == report[key], key
 
 
-@pytest.mark.parametrize("make", ["fit", "score", "assessment", "envelope"])
+@pytest.mark.parametrize("make", ["fit", "score", "assessment", "envelope", "design"])
 def test_results_report_themselves(make, table_mm):
     import html5lib
     import matplotlib
 
     matplotlib.use("Agg")
     fit = ad.fit(table_mm)
-    result = {"fit": fit, "score": ad.check(fit), "assessment": ad.assess([table_mm]),
-              "envelope": ad.envelope()}[make]
+    makers = {"fit": lambda: fit, "score": lambda: ad.check(fit), "assessment": lambda: ad.assess([table_mm]),
+              "envelope": ad.envelope,
+              "design": lambda: ad.predict_design(data_file("designs") / "bare_mckibben.toml")}
+    result = makers[make]()
     assert len(repr(result)) < 300 and repr(result).startswith("<")
     text = result.report()
-    assert text.strip() and ("verdict" in text or "Force-length" in text or "bounds" in text)
+    assert text.strip() and any(word in text for word in ("verdict", "Force-length", "bounds", "FLo = F(L0"))
     html5lib.HTMLParser(strict=True).parseFragment(result._repr_html_())
     frame = result.to_frame()
     assert isinstance(frame, pd.DataFrame) and len(frame) > 0

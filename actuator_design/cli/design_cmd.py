@@ -18,50 +18,9 @@ app = command_group("Design mode: predict an artificial muscle's curves from its
                     "(DESIGN.toml) and search designs that meet the envelope (SPACE.toml).")
 
 def _print_prediction(out, p) -> None:
-    from rich.markup import escape
-    from rich.table import Table
+    from actuator_design.cli.present import present
 
-    from actuator_design.work.design.predict import part_quality
-
-    d, derived = p.design, p.design.derived()
-    out.print(f"[bold]{d.name}[/bold]" + (f": {d.description}" if d.description else "")
-              + (f"  ({p.source})" if p.source else ""))
-    geo = Table(title="Construction and prediction at maximal activation", title_justify="left")
-    geo.add_column("quantity")
-    geo.add_column("value", justify="right")
-    rows = [("rest length L0 = Lo", f"{d.muscle.rest_length_mm:g} mm"),
-            ("rest diameter D", f"{derived['diameter_mm']:.4g} mm"),
-            ("braid angle alpha0", f"{derived['braid_angle_deg']:.4g}°"),
-            ("thread length B / turns N", f"{derived['thread_length_mm']:.4g} mm / {derived['turns']:.4g}"),
-            ("Tondu–Lopez k", f"{d.muscle.correction_factor:g}"),
-            ("max pressure (threshold)", f"{d.drive.max_pressure_kpa:g} kPa ({d.muscle.threshold_pressure_kpa:g})"),
-            ("damper", d.damper.type + (f", c = {derived['linear_damping_n_s_per_m']:.4g} N s/m"
-                                        if d.damper.type == "linear" else
-                                        f", c_q = {derived['orifice_damping_n_s2_per_m2']:.4g} N s²/m²"
-                                        if d.damper.type == "orifice" else "")),
-            ("friction", f"{d.friction.coefficient:g} FLo"),
-            ("FLo = F(L0, Pmax)", f"{p.f_lo_n:.4g} N"),
-            ("VLo", f"{p.v_lo_m_s * 1e3:.4g} mm/s (limited by the {p.velocity_limit})"),
-            ("free contraction / stroke", f"{p.contraction:.3f} / {p.stroke_m * 1e3:.4g} mm"),
-            ("mass", f"{p.mass_kg * 1e3:.4g} g")]
-    for name, value in rows:
-        geo.add_row(name, value)
-    out.print(geo)
-    params = Table(title="Eq (1)/(2) constants fitted to the predicted curves", title_justify="left")
-    for col in ("k1", "k2", "k3", "a_rel", "b_rel", "eccentric", "Hill force RMS"):
-        params.add_column(escape(col), justify="right")
-    pr = p.parameters
-    params.add_row(*(fmt(pr[k]) for k in ("k1", "k2", "k3", "a_rel", "b_rel", "eccentric_asymptote")),
-                   f"{p.hill.force_rms:.3g} FLo")
-    out.print(params)
-    out.print(criteria_table(p.score, "Predicted curves against the envelope"))
-    out.print(criteria_table(p.parameter_score, "Fitted constants against the envelope (what `design search` ranks)"))
-    for label, score in (("curves", p.score), ("fitted constants", p.parameter_score)):
-        parts = ", ".join(f"{k} {v:.1f}" for k, v in part_quality(score).items() if v is not None)
-        style = STATUS_STYLE[score.verdict]
-        out.print(f"{label}: [{style}]{score.verdict.upper()}[/{style}] score {score.score:.1f}/100 ({parts})")
-    for note in p.notes:
-        out.print(f"  note: {note}")
+    present(out, p.presentation())
 
 
 def _scoring(envelope, rows, literature, precision, tolerance, min_coverage, peak_margin, eccentric_range):

@@ -1,6 +1,6 @@
 """Curve bands: the pointwise minimum and maximum of literature curves, and which row forms each edge.
 
-A box of parameters is not a band of curves (DESIGN.md §2): every corner of the eq (3) box is
+A box of parameters is not a band of curves (README, "A box is not a band"): every corner of the eq (3) box is
 "admissible", yet at ``L/Lo = 1`` the box admits forces from −18.5 to 20.2 FLo, while the literature
 curves themselves span 0.84–1.02. The band is built at each abscissa from the rows *valid there*
 (Table 1 footnotes 1–4 give each row its own length range), so an extrapolated parabola never

@@ -51,7 +51,7 @@ def force_length_axes(ax, *, k=None, valid=None, points=None, band=None, label="
     ax.set_xlabel("L/Lo")
     ax.set_ylabel("F/FLo")
     ax.set_title("Force-length")
-    ax.legend(loc="lower center", fontsize="small")
+    ax.legend(loc="best", fontsize="small")
     return ax
 
 
@@ -79,8 +79,11 @@ def force_velocity_axes(ax, *, hill=None, eccentric=None, valid=None, points=Non
 
 
 def _fit_points(report, part):
-    """The active points of ``report`` normalized for ``part`` (None when that part is not fitted)."""
-    active = [p for p in report.points or () if p.role == "active"]
+    """The active points of ``report`` at its maximal activation level (within 5 %), normalized for
+    ``part`` (None when that part is not fitted)."""
+    top = report.maximal_activation
+    active = [p for p in report.points or () if p.role == "active"
+              and (top is None or p.activation is None or abs(p.activation - top) <= 0.05 * abs(top))]
     fl, fv = report.force_length, report.force_velocity
     if part == "force_length":
         iso = [p for p in active if p.protocol == "isometric"]

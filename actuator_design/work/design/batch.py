@@ -30,7 +30,7 @@ Fitted constants (the parametric candidate that the vectorized scorer ranks)
       exact: ``k1 = A k^2``, ``k2 = 2 A k (1 − k)``, ``k3 = A (1 − k)^2 − B`` with
       ``A = a/(a − b)``, ``B = b/(a − b)``;
     - eq (2): ``a_rel, b_rel`` minimizing the algebraic residual ``f v + a' v − b' (1 − f)``
-      (DESIGN.md, "Fitting, convexly"; convex, 2 unknowns) on the grid :data:`VELOCITY_GRID`
+      (README, "Fitting"; convex, 2 unknowns) on the grid :data:`VELOCITY_GRID`
       (denser at low speed, trapezoid weights) within :data:`HILL_BOUNDS`, in closed form (interior
       solution or the best edge of the box). A constant at a bound means the curve is not hyperbolic;
     - eccentric: the force at ``v = −1`` (the end of the envelope's velocity range) stands for the

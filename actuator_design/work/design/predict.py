@@ -35,6 +35,7 @@ from actuator_design.domain.candidate import (
 from actuator_design.domain.design import Design, load_design
 from actuator_design.domain.envelope import get_envelope
 from actuator_design.work.compare.score import score_candidate
+from actuator_design.domain.presentation import Reporting
 from actuator_design.work.compare.settings import CompareSettings
 from actuator_design.work.design.batch import (
     HILL_BOUNDS, VELOCITY_GRID, DesignBatch, force_length_normalized, force_velocity_normalized,
@@ -86,8 +87,8 @@ def part_quality(score) -> dict[str, float | None]:
     return out
 
 
-@dataclass(frozen=True, eq=False)
-class DesignPrediction:
+@dataclass(frozen=True, eq=False, repr=False)
+class DesignPrediction(Reporting):
     """A design's predicted curves, fitted constants and scores.
 
     Attributes
@@ -150,6 +151,46 @@ class DesignPrediction:
         fl = self.parametric_candidate.force_length
         return {"k1": fl.k1, "k2": fl.k2, "k3": fl.k3, "a_rel": self.hill.a_rel, "b_rel": self.hill.b_rel,
                 "eccentric_asymptote": self.eccentric_force}
+
+    def __repr__(self) -> str:
+        return (f"<DesignPrediction {self.design.name!r}: FLo {self.f_lo_n:.4g} N, VLo {self.v_lo_m_s * 1e3:.4g} mm/s; "
+                f"curves {self.score.verdict.upper()} {self.score.score:.1f}, constants "
+                f"{self.parameter_score.verdict.upper()} {self.parameter_score.score:.1f}>")
+
+    def presentation(self) -> tuple:
+        """The tables ``actuator-design design predict`` prints (:mod:`.presentation`)."""
+        from actuator_design.work.design.presentation import prediction_items
+
+        return prediction_items(self)
+
+    def to_frame(self):
+        """The predicted curves, tidy: ``curve`` (force_length, force_velocity), ``x`` (L/Lo or V/VLo), ``f``."""
+        import pandas as pd
+
+        return pd.concat([pd.DataFrame({"curve": c.kind, "x": c.x, "f": c.f})
+                          for c in (self.force_length, self.force_velocity)], ignore_index=True)
+
+    def plot(self, ax=None, *, part: str = "force_length", envelope=None):
+        """The predicted ``part`` curve, its eq (1)/(2) fit and the envelope's band.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        from actuator_design.domain import plotting
+        from actuator_design.domain.envelope import get_envelope
+
+        envelope = envelope or get_envelope(self.envelope if self.envelope in ("klute2002", "all-rows") else "klute2002")
+        pr = self.parameters
+        if part == "force_length":
+            ax = plotting.force_length_axes(ax, k=(pr["k1"], pr["k2"], pr["k3"]), band=envelope.force_length_band)
+            curve = self.force_length
+        else:
+            ax = plotting.force_velocity_axes(ax, hill=(pr["a_rel"], pr["b_rel"]), band=envelope.force_velocity_band)
+            curve = self.force_velocity
+        ax.plot(curve.x, curve.f, "C3-", lw=1.5, label="predicted")
+        ax.legend(loc="best", fontsize="small")
+        return ax
 
     def to_dict(self, *, samples: bool = True) -> dict:
         """JSON-ready dict: design, derived values, normalization, curves, fits, both scores."""

@@ -8,7 +8,7 @@ with ``R`` the upper Cholesky factor of the (scaled) Gram matrix ``X^T W X`` and
 ``q = R^{-T} X^T W y``; the objective equals the weighted residual sum of squares up to a constant.
 ``R``, ``q``, ``G`` and ``h`` are :class:`cvxpy.Parameter` objects, so the problem is DPP: cvxpy
 canonicalizes it once per shape ``(p, m)`` and later fits only refill the parameters
-(DESIGN.md, "Fitting, fast").
+(README, "Fitting" and "Performance").
 
 When the unconstrained minimizer already satisfies every constraint it is the answer (no bound
 binds; ``solver="closed-form (no bound binds)"``). Otherwise the solver is Clarabel with tolerances of

@@ -1,6 +1,6 @@
 """Fit of Klute et al. (2002) eq (1), ``F/FLo = k1 l^2 + k2 l + k3`` with ``l = L/Lo``.
 
-The fit is a least-squares problem linear in three coefficients (DESIGN.md, "Fitting, convexly"),
+The fit is a least-squares problem linear in three coefficients (README, "Fitting"),
 solved from sufficient statistics (:mod:`.sufficient_stats`) so its cost after the one O(n)
 reduction does not depend on n. In the scaled length ``t = (L - x_ref)/x_scale`` the fitted force is
 ``F = y_scale (phi_0 + phi_1 t + phi_2 t^2)``; the eq (1) constants are a linear map of ``phi``:

@@ -2,7 +2,7 @@
 
 Both laws are fitted by linear least squares in a handful of unknowns, so the data enter only through
 the weighted moment matrix ``M = sum_i w_i z_i z_i^T`` of a short feature vector ``z_i`` whose last
-entry is the target (DESIGN.md, "Fitting, fast"). The reduction is one O(n) pass; chunks reduce
+entry is the target (README, "Fitting" and "Performance"). The reduction is one O(n) pass; chunks reduce
 separately and add (:meth:`SufficientStats.merge`), so files larger than memory stream through.
 
 Conditioning
@@ -293,7 +293,7 @@ def reduce_force_velocity(velocity, force, weights=None, *, reference: Sufficien
     """Reduce force-velocity samples to :class:`SufficientStats` for the algebraic Hill fit.
 
     The features are ``1, v, f`` and the target ``f v`` with ``v = V/v_scale`` and ``f = F/f_scale``:
-    the moments of eq (2) rearranged as ``F V = c - b F - a V`` (DESIGN.md, "Fitting, convexly").
+    the moments of eq (2) rearranged as ``F V = c - b F - a V`` (README, "Fitting").
     With ``bins`` the same pass keeps the :class:`VelocityBins` the force-residual refinement of
     large data sets is evaluated on (module doc).
 
@@ -353,7 +353,7 @@ def _binned_moments(velocity, force, weights, v_scale, f_scale, x_min, x_max):
     rows = np.zeros((6, n_bins))
     ff_moments = np.zeros(3)                   # sum w F^2 s^j, j = 0, 1, 2
     size = min(BLOCK_ROWS, velocity.size)
-    # scratch reused by every block: no allocation per block (DESIGN.md, "Fitting, fast")
+    # scratch reused by every block: no allocation per block (README, "Fitting" and "Performance")
     s_buf, k_buf, u_buf, a_buf, b_buf = (np.empty(size) for _ in range(5))
     index_buf = np.empty(size, dtype=np.intp)
     for start in range(0, velocity.size, BLOCK_ROWS):
