@@ -58,6 +58,9 @@ def run(*, rows: int, repeats: int, demo: bool = True) -> list[Measurement]:
     t, r, rss, _ = run_child(python_cmd("-m", "actuator_design", "--help"), repeats=max(repeats, 5), env=env)
     out.append(Measurement("start-up", "actuator-design --help", None, t, r, peak_rss_mb=rss,
                            ratio_to="bare python", ratio=t / base, note="target < 0.3 s"))
+    t, r, rss, _ = run_child(python_cmd("-c", "import actuator_design"), repeats=max(repeats, 5), env=env)
+    out.append(Measurement("start-up", "import actuator_design", None, t, r, peak_rss_mb=rss,
+                           ratio_to="bare python", ratio=t / base, note="target < 0.15 s (the API loads lazily)"))
     with tempfile.TemporaryDirectory(prefix="ad-bench-") as tmp:
         for suffix in (".csv", ".parquet"):
             path = write_tidy_table(Path(tmp) / f"isometric{suffix}", rows)
