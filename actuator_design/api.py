@@ -28,8 +28,9 @@ from actuator_design.work.options import (
 _COMPARE_KEYS = ("precision", "tolerance", "min_coverage", "peak_margin", "eccentric_range")
 
 
-def _inputs(data, units):
-    """``data`` as a list of paths and tidy SI DataFrames (DataFrames converted with their units)."""
+def _inputs(data, units, rig: RigOptions):
+    """``data`` as a list of paths and tidy SI DataFrames (DataFrames mapped as a rig file with their
+    header is, with the run's mapping and profile)."""
     from actuator_design.work.rigs.frames import tidy_frame
 
     items = list(data) if isinstance(data, (list, tuple)) else [data]
@@ -38,8 +39,17 @@ def _inputs(data, units):
         if isinstance(item, (str, os.PathLike)):
             out.append(item)
         else:
-            out.append(tidy_frame(item, units=units, source=f"DataFrame {index + 1}"))
+            out.append(tidy_frame(item, units=units, mapping=list(rig.mapping) if rig.mapping else None,
+                                  profile=rig.profile, source=f"DataFrame {index + 1}"))
     return out
+
+
+def _ids(rows) -> tuple | None:
+    """Literature row ids from a sequence or a comma-separated string (as the CLI's ``--rows``)."""
+    if not rows:
+        return None
+    items = rows.split(",") if isinstance(rows, str) else rows
+    return tuple(item.strip() for item in items if item.strip()) or None
 
 
 def _rig(reader, mapping, profile, sheet) -> RigOptions:
@@ -64,7 +74,7 @@ def _options(*, reader=None, mapping=None, profile=None, sheet=None, protocol="a
         rig=_rig(reader, mapping, profile, sheet),
         extract=ExtractOptions(protocol=protocol, window=tuple(window) if window else None, at_length_m=at_length),
         fit=FitOptions(law=law, lo_m=lo, f0_n=f0, v_lo_m_s=v_lo, bounds=bounds, isometric_velocity_m_s=isometric_velocity),
-        envelope=EnvelopeOptions(envelope=envelope, rows=tuple(rows) if rows else None, literature=tuple(literature)),
+        envelope=EnvelopeOptions(envelope=envelope, rows=_ids(rows), literature=tuple(literature)),
         compare=CompareSettings(**compare), name=name, title=title)
 
 
@@ -111,7 +121,8 @@ def extract(data, *, units: str | None = None, **options):
     """
     from actuator_design.work.bench_fit import extract_points
 
-    return extract_points(_inputs(data, units), _options(**options))
+    opts = _options(**options)
+    return extract_points(_inputs(data, units, opts.rig), opts)
 
 
 def fit(data, *, units: str | None = None, **options):
@@ -134,7 +145,8 @@ def fit(data, *, units: str | None = None, **options):
     """
     from actuator_design.work.bench_fit import fit_bench
 
-    return fit_bench(_inputs(data, units), _options(**options)).fit
+    opts = _options(**options)
+    return fit_bench(_inputs(data, units, opts.rig), opts).fit
 
 
 def fit_force_length(length, force, *, lo: float | None = None, f0: float | None = None, bounds=None):
@@ -212,7 +224,8 @@ def assess(inputs, *, units: str | None = None, **options):
     """
     from actuator_design.work.pipeline import assess as run
 
-    return run(_inputs(inputs, units), _options(**options))
+    opts = _options(**options)
+    return run(_inputs(inputs, units, opts.rig), opts)
 
 
 def write_report(assessment, path, *, formats: Sequence[str] = ("html", "pdf"), force: bool = False):
@@ -240,8 +253,7 @@ def write_report(assessment, path, *, formats: Sequence[str] = ("html", "pdf"), 
 
 def envelope(name: str = "klute2002", *, rows: Sequence[str] | None = None, literature: Sequence = ()):
     """An envelope: the published preset ``klute2002``, ``all-rows``, or one derived from literature ``rows``."""
-    return EnvelopeOptions(envelope=None if rows else name, rows=tuple(rows) if rows else None,
-                           literature=tuple(literature)).resolve()
+    return EnvelopeOptions(envelope=None if rows else name, rows=_ids(rows), literature=tuple(literature)).resolve()
 
 
 def literature(*extra):

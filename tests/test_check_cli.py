@@ -104,8 +104,11 @@ def test_envelope_and_rows_together_is_a_usage_error(files, capsys):
     assert main(["check", str(files / "good.toml"), "--envelope", "klute2002", "--rows", "t1-rat1"]) == 2
 
 
-def test_unknown_envelope_exits_3(files, capsys):
-    assert main(["check", str(files / "good.toml"), "--envelope", "nope"]) == 3
+def test_unknown_envelope_is_a_usage_error(files, capsys):
+    """An unknown --envelope is an invalid option value: exit 2, as the README's table says."""
+    assert main(["check", str(files / "good.toml"), "--envelope", "nope"]) == 2
+    assert capsys.readouterr().err.strip() == ("error: --envelope 'nope' is not an envelope; use one of: "
+                                               "klute2002, all-rows")
 
 
 def test_real_process_exit_code(files):

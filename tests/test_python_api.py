@@ -121,3 +121,20 @@ def test_import_is_lazy():
     code = ("import sys, actuator_design as ad; assert 'numpy' not in sys.modules, sorted(sys.modules); "
             "ad.envelope; assert 'actuator_design.api' in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_a_dataframe_is_mapped_as_the_same_csv_is(tmp_path, capsys):
+    """A pressure column maps to activation in a DataFrame as in a CSV: three levels, the CLI's fit."""
+    rows = []
+    for level, f_lo in ((200.0, 150.0), (400.0, 300.0), (600.0, 450.0)):
+        for l in np.linspace(0.7, 1.25, 12):
+            rows.append((150.0 * l, f_lo * (-6.25 * l * l + 12.5 * l - 5.25), 0.0, level))
+    frame = pd.DataFrame(rows, columns=["length [mm]", "force [N]", "velocity [mm/s]", "pressure [kPa]"])
+    path = tmp_path / "holds.csv"
+    frame.to_csv(path, index=False)
+    assert main(["fit", str(path), "--law", "force-length", "--json"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    api = ad.fit(frame, law="force-length").to_dict()
+    assert len(api["activation"]["levels"]) == 3 == len(cli["activation"]["levels"])
+    assert api["force_length"]["f0_n"] == pytest.approx(cli["force_length"]["f0_n"], rel=1e-12)
+    assert api["force_length"]["f0_n"] == pytest.approx(450.0, rel=1e-6)

@@ -61,7 +61,7 @@ def test_key_findings_worst_failure_first(tmp_path):
     qualities = [next(c.quality for c in score.criteria if c.name == f.criterion) for f in findings]
     assert qualities == sorted(qualities)
     assert min(qualities) == min(c.quality for c in score.failures)
-    assert "more failures" in findings[-1].text
+    assert f"(and {len(score.failures) - 3} more failed criteria" in findings[-1].text
 
 
 @pytest.mark.parametrize("a_rel, b_rel", [(0.25, 0.25), (0.12, 0.41), (0.6, 0.3)])

@@ -158,7 +158,26 @@ def envelope_options(envelope: Optional[str], rows: Optional[List[str]], literat
     ids = split_list(rows)
     if envelope is not None and ids:
         raise UsageError("give either --envelope or --rows, not both")
+    if envelope is not None:
+        from actuator_design.domain.envelope import PRESETS
+
+        if envelope not in PRESETS:
+            raise UsageError(f"--envelope {envelope!r} is not an envelope; use one of: {', '.join(PRESETS)}")
+    if ids:
+        _check_rows(ids, literature)
     return EnvelopeOptions(envelope=envelope, rows=tuple(ids) if ids else None, literature=tuple(literature or ()))
+
+
+def _check_rows(ids: List[str], literature) -> None:
+    """Refuse ``--rows`` ids the literature (shipped rows and ``--literature`` files) does not hold."""
+    from actuator_design.domain.literature import literature_with
+    from actuator_design.errors import UsageError
+
+    known = {row.id for row in literature_with(tuple(literature or ())).rows}
+    unknown = [i for i in ids if i not in known]
+    if unknown:
+        raise UsageError(f"--rows: unknown literature row {unknown[0]!r}; see `actuator-design literature list` "
+                         "for the ids")
 
 
 def compare_settings(precision: str, tolerance: float, min_coverage: float, peak_margin: float,

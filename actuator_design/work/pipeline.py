@@ -261,7 +261,8 @@ def key_findings(score: Score, n: int = N_FINDINGS) -> tuple[Finding, ...]:
     chosen = [Finding("fail", c.name, c.message) for c in failures[:n]]
     if len(failures) > n:
         chosen[-1] = Finding("fail", chosen[-1].criterion,
-                             chosen[-1].text + f" ({len(failures) - n + 1} more failures in Table 2)")
+                             chosen[-1].text + f" (and {len(failures) - n} more failed criteria: see the "
+                             "report's criteria table, or `actuator-design check`)")
     for c in score.not_assessed:
         if len(chosen) >= n:
             break
@@ -292,7 +293,7 @@ def fit_candidate(report: FitReport, paths: Sequence, name: str | None = None) -
     """The candidate a fit of ``paths`` describes (:meth:`Candidate.from_fit`), named after the files."""
     paths = [Path(p) for p in paths]
     if name is None:
-        name = paths[0].stem if len(paths) == 1 else f"{paths[0].stem} (+{len(paths) - 1} files)"
+        name = paths[0].stem if len(paths) == 1 else f"{paths[0].stem} (+{len(paths) - 1} inputs)"
     return Candidate.from_fit(report, name=name, sources=(", ".join(str(p) for p in paths),))
 
 

@@ -33,12 +33,17 @@ def _worker_setup(parent: int) -> None:
 
 
 def _stop(pool) -> None:
-    """Cancel pending jobs and terminate the pool's worker processes now."""
+    """Cancel pending jobs and terminate the pool's worker processes now.
+
+    The processes are taken before ``shutdown``, which forgets them (``_processes = None``); without
+    them the interpreter's exit would wait for the workers to finish their jobs.
+    """
+    processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    for process in processes:
         with contextlib.suppress(Exception):
             process.terminate()
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    for process in processes:
         with contextlib.suppress(Exception):
             process.join(5)
 

@@ -90,15 +90,18 @@ class ActivationCriterion:
     def text(self) -> str:
         """One line with the cited value, e.g. ``rise 10-90 %: 95.2 ms against Thelen (2003) 33.0 ms ...``."""
         verdict = "as fast as muscle or faster" if self.passed else f"{self.ratio:.3g}x slower than muscle"
+        bandwidth = (f"{0.35 / self.measured_s:.3g} Hz" if self.measured_s > 0
+                     else "beyond what the sampling resolves (the time is below one sample)")
         return (f"{self.criterion}: {self.measured_s * 1e3:.1f} ms against {self.citation} "
                 f"{self.reference_s * 1e3:.1f} ms (tau {self.reference_tau_s * 1e3:g} ms); {verdict}; bandwidth "
-                f"{0.35 / self.measured_s:.3g} Hz against {0.35 / self.reference_s:.3g} Hz (0.35 / t)")
+                f"{bandwidth} against {0.35 / self.reference_s:.3g} Hz (0.35 / t)")
 
     def to_dict(self) -> dict:
         return {"criterion": self.criterion, "reference": self.reference, "citation": self.citation,
                 "reference_tau_s": self.reference_tau_s, "reference_s": self.reference_s,
                 "measured_s": self.measured_s, "ratio": self.ratio, "passed": self.passed,
-                "actuator_bandwidth_hz": 0.35 / self.measured_s, "muscle_bandwidth_hz": 0.35 / self.reference_s}
+                "actuator_bandwidth_hz": 0.35 / self.measured_s if self.measured_s > 0 else None,
+                "muscle_bandwidth_hz": 0.35 / self.reference_s}
 
 
 def muscle_criteria(rise_s: float, fall_s: float, references=None) -> tuple[ActivationCriterion, ...]:
