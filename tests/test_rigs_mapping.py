@@ -137,3 +137,20 @@ def test_ambiguous_default_is_not_guessed(tmp_path):
     assert "length" not in df.columns
     info = inspect_rig(path)
     assert info["unmapped"]["length"].startswith("ambiguous: A, B")
+
+
+@pytest.mark.parametrize(("label", "unit"), [("Druck [kPa]", "Pa"), ("Supply pressure [bar]", "Pa"), ("Valve [V]", "V")])
+def test_a_drive_is_the_activation_by_its_unit(tmp_path, label, unit):
+    """A channel named unlike any default but the only one in a drive's units is the activation."""
+    import pandas as pd
+
+    from actuator_design.work.rigs import read_bench
+
+    path = tmp_path / "holds.csv"
+    pd.DataFrame({"length [mm]": [100.0, 110.0, 120.0], "force [N]": [1.0, 2.0, 3.0], label: [2.0, 2.0, 2.0]}) \
+        .to_csv(path, index=False)
+    table = read_bench(path)
+    meta = table.attrs["actuator_design"]
+    assert "activation" in table.columns and meta["activation_unit"] == unit
+    origin = next(m["origin"] for m in meta["mapping"] if m["column"] == "activation")
+    assert origin.startswith("default: only input in a drive's")

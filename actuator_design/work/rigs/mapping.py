@@ -372,6 +372,18 @@ def coerce_profile(profile) -> RigProfile:
     return load_profile(profile)
 
 
+#: SI units of the drives a channel is taken as the activation for, by its unit alone.
+DRIVE_UNITS = ("Pa", "V", "A", "K")
+
+
+def _si_unit(channel) -> str | None:
+    """The SI unit of a channel's unit (None when it has none or pint does not know it)."""
+    try:
+        return units_mod.si_unit_for(units_mod.parse_unit(channel.unit, column=channel.name))
+    except UnitError:
+        return None
+
+
 def _default_channel(column: str, source: RigSource, used: set[str]) -> tuple[str | None, str]:
     wanted = set(DEFAULT_NAMES[column])
     named = [c for c in source.channels if _fold(c.name) in wanted and c.name not in used
@@ -380,21 +392,15 @@ def _default_channel(column: str, source: RigSource, used: set[str]) -> tuple[st
         return named[0].name, f"default: named '{named[0].name}'"
     if len(named) > 1:
         return None, "ambiguous: " + ", ".join(c.name for c in named) + " all look like " + column
-    expected = tidy.SI_UNITS.get(column)
+    expected = (tidy.SI_UNITS[column],) if column in tidy.SI_UNITS else DRIVE_UNITS if column == "activation" \
+        else None
     if expected is None or column == "time":
         return None, "no channel found"
-    matches = []
-    for channel in source.channels:
-        if channel.kind != "input" or channel.name in used or not channel.unit:
-            continue
-        try:
-            unit = units_mod.parse_unit(channel.unit, column=channel.name)
-            units_mod.check_dimension(unit, expected, column=channel.name)
-        except UnitError:
-            continue
-        matches.append(channel.name)
+    matches = [c.name for c in source.channels if c.kind == "input" and c.name not in used and c.unit
+               and _si_unit(c) in expected]
     if len(matches) == 1:
-        return matches[0], f"default: only input in {column} units"
+        kind = "a drive's (pressure, voltage, current, temperature)" if column == "activation" else column
+        return matches[0], f"default: only input in {kind} units"
     if len(matches) > 1:
         return None, f"ambiguous: {', '.join(matches)} all have {column} units; choose with --map"
     return None, "no channel found"
