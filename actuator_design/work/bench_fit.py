@@ -182,6 +182,12 @@ def extract_recording(table, path: Path, options: PipelineOptions, first_index: 
     return found, traces
 
 
+def open_recording(path: Path, options: PipelineOptions):
+    """The load stage for one file: the bench stream :func:`~actuator_design.work.rigs.open_bench` gives,
+    read with ``options.rig``."""
+    return _open(path, options)
+
+
 def _open(path: Path, options: PipelineOptions):
     from actuator_design.work.rigs import open_bench
 
@@ -283,6 +289,48 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
     return BenchData(report, display.table(columns), tuple(traces), tuple(metadata))
 
 
+def fit_point_sets(point_sets, options: PipelineOptions, source: str) -> FitReport:
+    """The fit stage on points already extracted, one set per recording, pooled into one fit.
+
+    Each set becomes one chunk of :func:`~actuator_design.work.fitting.table.fit_table`, so the
+    force-length fit is solved from the recordings' sufficient statistics merged exactly, as
+    :func:`fit_bench` pools its files; the report owns the points and their measured force-velocity
+    samples.
+
+    Parameters
+    ----------
+    point_sets : sequence of sequence of BenchPoint
+        The points of each recording, in the order they are pooled.
+    options : PipelineOptions
+        ``options.fit`` applies.
+    source : str
+        Named in messages and stored in the report.
+
+    Returns
+    -------
+    FitReport
+
+    Raises
+    ------
+    InputFileError
+        No set holds an active point.
+    ValidationError, FitError
+        As :func:`fit_bench`.
+    """
+    tables = [points_table(points) for points in point_sets if any(p.role == "active" for p in points)]
+    if not tables:
+        raise InputFileError("no steady-state points were extracted; check the recordings' trials with "
+                             "`actuator-design extract`", source=source)
+    if any("velocity" in t.columns for t in tables):
+        for table in tables:
+            if "velocity" not in table.columns:
+                table["velocity"] = 0.0
+    if not all("activation" in t.columns for t in tables):
+        tables = [t.drop(columns="activation", errors="ignore") for t in tables]
+    points = [p for points in point_sets for p in points]
+    return _with_samples(_fit(tables, options, source), points, options, source)
+
+
 def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
     """Fit the chunks with ``options.fit``. Hill's law may not describe an actuator at all (a damper's
     ``v|v|`` force is concave where Hill's hyperbola is convex): with ``law="both"`` a failed Hill fit
@@ -310,4 +358,5 @@ def _with_samples(report: FitReport, points, options: PipelineOptions, source: s
                    force_velocity_samples=built.curve if built is not None else None)
 
 
-__all__ = ["BenchData", "DISPLAY_ROWS", "extract_points", "extract_recording", "fit_bench", "points_table"]
+__all__ = ["BenchData", "DISPLAY_ROWS", "extract_points", "extract_recording", "fit_bench", "fit_point_sets",
+           "points_table"]

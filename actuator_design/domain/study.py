@@ -1,0 +1,192 @@
+"""The result of a batch study: every recording's extraction and every group's pooled fit and score.
+
+The tidy table (:meth:`StudyResult.to_frame`) has one row per recording (``level = "file"``), per
+extracted point (``"trial"``) and per group and part (``"group"``, ``part`` ``force_length`` or
+``force_velocity``); SI units stand in the column names. The ranking
+(:meth:`StudyResult.ranking`) orders the groups by score (Klute et al. 2002: the envelope's verdict
+and 0-100 score of each actuator at each condition).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from actuator_design.domain.presentation import Line, Reporting, Table
+
+SCHEMA_VERSION = 1
+_VERDICT_ORDER = {"pass": 0, "incomplete": 1, "fail": 2}
+#: Columns of the tidy table, in order (units in brackets, SI).
+COLUMNS = ("level", "actuator", "condition", "label", "file", "sha256", "status", "error", "cached",
+           "seconds [s]", "trial", "protocol", "role", "part", "n", "length [m]", "force [N]",
+           "velocity [m/s]", "k1", "k2", "k3", "lo [m]", "f0 [N]", "a_rel", "b_rel", "v0 [m/s]", "rms [N]",
+           "r2", "verdict", "score", "rank")
+
+
+@dataclass(frozen=True)
+class GroupResult:
+    """One actuator at one condition: the pooled fit of its recordings and its score.
+
+    Attributes
+    ----------
+    actuator, condition : str
+    files : int
+        Recordings pooled (those whose extraction succeeded).
+    fit : FitReport or None
+        The pooled fit (None when it failed).
+    score : Score or None
+        The fit's candidate scored against the envelope.
+    error : str or None
+        Why the group has no fit.
+    """
+
+    actuator: str
+    condition: str
+    files: int
+    fit: object = None
+    score: object = None
+    error: str | None = None
+
+    @property
+    def name(self) -> str:
+        """``actuator @ condition`` (the actuator alone without a condition)."""
+        return f"{self.actuator} @ {self.condition}" if self.condition else self.actuator
+
+    def sort_key(self):
+        """Best first: highest score, then verdict, failures of the fit last."""
+        if self.score is None:
+            return (1, 0.0, 3)
+        return (0, -self.score.score, _VERDICT_ORDER.get(self.score.verdict, 3))
+
+    def part_rows(self, rank: int | None) -> list[dict]:
+        """One table row per part of the pooled fit (or one ``failed`` row)."""
+        base = {"level": "group", "actuator": self.actuator, "condition": self.condition, "n": self.files,
+                "rank": rank}
+        if self.fit is None:
+            return [dict(base, status="failed", error=self.error)]
+        verdict = self.score.verdict if self.score is not None else None
+        value = float(self.score.score) if self.score is not None else None
+        rows = []
+        fl, fv = self.fit.force_length, self.fit.force_velocity
+        rows.append(dict(base, part="force_length", status="ok" if fl else "not fitted", verdict=verdict, score=value,
+                         **({} if fl is None else {"n": fl.quality.n, "k1": fl.k1, "k2": fl.k2, "k3": fl.k3,
+                                                   "lo [m]": fl.lo_m, "f0 [N]": fl.f0_n, "rms [N]": fl.quality.rms_n,
+                                                   "r2": fl.quality.r2})))
+        hill = fv.refined if fv is not None else None
+        rows.append(dict(base, part="force_velocity", status="ok" if fv else "not fitted", verdict=verdict,
+                         score=value,
+                         **({} if hill is None else {"n": fv.quality.n, "a_rel": hill.a_rel, "b_rel": hill.b_rel,
+                                                     "f0 [N]": hill.f0_n, "v0 [m/s]": hill.v0_m_s,
+                                                     "rms [N]": hill.rms_n, "r2": fv.quality.r2})))
+        return rows
+
+
+def _file_rows(record: dict) -> list[dict]:
+    entry = record["entry"]
+    base = {"actuator": entry["actuator"], "condition": entry["condition"], "label": entry["trial"],
+            "file": entry["file"], "sha256": record["sha256"]}
+    rows = [dict(base, level="file", status=record["status"], error=record["error"],
+                 cached=bool(record.get("cached")), n=len(record["points"]), **{"seconds [s]": record["seconds"]})]
+    for point in record["points"]:
+        rows.append(dict(base, level="trial", status="ok", trial=str(point["trial"]), protocol=point["protocol"],
+                         role=point["role"], error="; ".join(point["warnings"]) or None,
+                         **{"length [m]": point["length_m"], "force [N]": point["force_n"],
+                            "velocity [m/s]": point["velocity_m_s"]}))
+    return rows
+
+
+@dataclass(frozen=True)
+class StudyResult(Reporting):
+    """A batch study's outcome (module doc).
+
+    Attributes
+    ----------
+    records : tuple of dict
+        One record per recording, in study order (see :mod:`actuator_design.work.study.records`), with
+        ``cached`` set when it came from the resume cache.
+    groups : tuple of GroupResult
+        Best first.
+    envelope : str
+        The envelope the groups were scored against.
+    """
+
+    records: tuple
+    groups: tuple
+    envelope: str = "klute2002"
+
+    @property
+    def failed(self) -> tuple:
+        """The records of the recordings that failed."""
+        return tuple(r for r in self.records if r["status"] != "ok")
+
+    @property
+    def ok(self) -> bool:
+        """True when no recording and no group failed."""
+        return not self.failed and all(g.fit is not None for g in self.groups)
+
+    def __repr__(self) -> str:
+        return (f"StudyResult({len(self.records)} recordings, {len(self.failed)} failed, "
+                f"{len(self.groups)} groups)")
+
+    def to_frame(self):
+        """The tidy table (module doc) as a DataFrame, columns :data:`COLUMNS`."""
+        import pandas as pd
+
+        rows = [row for record in self.records for row in _file_rows(record)]
+        for rank, group in enumerate(self.groups, start=1):
+            rows.extend(group.part_rows(rank if group.score is not None else None))
+        frame = pd.DataFrame(rows, columns=list(COLUMNS))
+        frame["cached"] = frame["cached"].astype("boolean")
+        for column in ("n", "rank"):
+            frame[column] = frame[column].astype("Int64")
+        return frame
+
+    def ranking(self):
+        """One row per group, best first: rank, actuator, condition, files, verdict, score, error."""
+        import pandas as pd
+
+        return pd.DataFrame([{"rank": i, "actuator": g.actuator, "condition": g.condition, "files": g.files,
+                              "verdict": g.score.verdict if g.score else None,
+                              "score": float(g.score.score) if g.score else None, "error": g.error}
+                             for i, g in enumerate(self.groups, start=1)])
+
+    def to_dict(self) -> dict:
+        """The study as JSON-able data (what ``study --json`` prints, with ``schema_version``)."""
+        return {"schema_version": SCHEMA_VERSION, "kind": "study", "envelope": self.envelope,
+                "recordings": len(self.records), "failed": [{"file": r["entry"]["file"], "error": r["error"]}
+                                                            for r in self.failed],
+                "cached": sum(bool(r.get("cached")) for r in self.records),
+                "groups": [dict(rank=i, actuator=g.actuator, condition=g.condition, files=g.files,
+                                verdict=g.score.verdict if g.score else None,
+                                score=float(g.score.score) if g.score else None, error=g.error,
+                                fit=g.fit.to_dict() if g.fit is not None else None)
+                           for i, g in enumerate(self.groups, start=1)]}
+
+    def presentation(self):
+        """The ranking table and the failures, for the terminal and notebooks."""
+        rows = tuple((str(i), g.actuator, g.condition or "—", str(g.files),
+                      g.score.verdict if g.score else "fail", f"{g.score.score:.1f}" if g.score else "—",
+                      g.error or "") for i, g in enumerate(self.groups, start=1))
+        cached = sum(bool(r.get("cached")) for r in self.records)
+        items = [Table(f"Study: {len(self.records)} recordings, {len(self.groups)} groups, envelope {self.envelope}",
+                       ("rank", "actuator", "condition", "files", "verdict", "score", "note"), rows,
+                       caption=f"{cached} recordings reused from the resume cache" if cached else None,
+                       status_column=4)]
+        for record in self.failed:
+            items.append(Line(f"failed: {record['error']}", "fail"))
+        return tuple(items)
+
+    def plot(self, ax=None):
+        """The groups' scores as horizontal bars, best at the top; returns the Axes."""
+        from actuator_design.domain.plotting import axes
+
+        ax = axes(ax)
+        names = [g.name for g in self.groups][::-1]
+        scores = [float(g.score.score) if g.score else 0.0 for g in self.groups][::-1]
+        ax.barh(names, scores, color="C0")
+        ax.set_xlim(0, 100)
+        ax.set_xlabel("score (0-100)")
+        ax.set_title(f"Study ranking against {self.envelope}")
+        return ax
+
+
+__all__ = ["COLUMNS", "GroupResult", "SCHEMA_VERSION", "StudyResult"]

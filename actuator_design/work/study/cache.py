@@ -1,0 +1,53 @@
+"""The resume cache of a study: one JSON record per recording, keyed by its SHA-256 and the options.
+
+A record is written atomically (:func:`actuator_design.outputs.write_text_atomic`) as soon as its
+recording is done, so a study interrupted at any point resumes with every finished recording reused
+and none redone; a changed file (new digest) or changed rig or extract options (new key) is redone.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from actuator_design.work.study.records import record_json, record_key
+
+
+class RecordCache:
+    """Records on disk under ``directory`` (None: no cache).
+
+    Parameters
+    ----------
+    directory : path-like or None
+    options_digest : str
+        :func:`~actuator_design.work.study.records.options_key` of the run's options.
+    """
+
+    def __init__(self, directory, options_digest: str):
+        self.directory = None if directory is None else Path(directory)
+        self.digest = options_digest
+
+    def _path(self, sha256: str) -> Path:
+        return self.directory / f"{record_key(sha256, self.digest)}.json"
+
+    def load(self, sha256: str | None):
+        """The cached record of a recording with this digest, or None (also for an unreadable entry)."""
+        if self.directory is None or sha256 is None:
+            return None
+        try:
+            record = json.loads(self._path(sha256).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        return record if isinstance(record, dict) and record.get("sha256") == sha256 else None
+
+    def store(self, record: dict) -> None:
+        """Write a finished record (failed ones too: an unchanged bad file is not read again)."""
+        if self.directory is None or record.get("sha256") is None:
+            return
+        from actuator_design.outputs import ensure_output_dir, write_text_atomic
+
+        ensure_output_dir(self.directory)
+        write_text_atomic(self._path(record["sha256"]), record_json(record))
+
+
+__all__ = ["RecordCache"]
