@@ -29,5 +29,7 @@ def register(app: typer.Typer) -> None:
     app.command("timing")(timing_cmd.command)
     from actuator_design.cli import workloop_cmd
     app.command("workloop")(workloop_cmd.command)
+    from actuator_design.cli import study_cmd
+    app.command("study")(study_cmd.command)
     from actuator_design.cli import activation_cmd
     app.command("activation")(activation_cmd.command)

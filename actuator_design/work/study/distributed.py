@@ -27,7 +27,8 @@ def scheduler_address(scheduler: str | None) -> str | None:
     return scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
 
 
-def _distributed():
+def require_dask():
+    """The ``distributed`` module; a UsageError naming the extra when it is not installed."""
     try:
         import distributed
     except ImportError:
@@ -65,7 +66,7 @@ def map_batches(entries, options, *, workers: int | None = None, scheduler: str 
     """
     from actuator_design.work.study.records import extract_batch
 
-    distributed = _distributed()
+    distributed = require_dask()
     address = scheduler_address(scheduler)
     if address is None and (workers is None or workers < 1):
         raise UsageError(f"workers must be a positive number, not {workers}")
@@ -85,4 +86,4 @@ def map_batches(entries, options, *, workers: int | None = None, scheduler: str 
             cluster.close()
 
 
-__all__ = ["EXTRA_HINT", "TASKS_PER_WORKER", "batches", "map_batches", "scheduler_address"]
+__all__ = ["EXTRA_HINT", "TASKS_PER_WORKER", "batches", "map_batches", "require_dask", "scheduler_address"]

@@ -1,0 +1,142 @@
+"""``actuator-design study SOURCE…``: a lab's archive in one run, pooled per actuator and condition."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import List, Optional, Tuple
+
+import typer
+
+from actuator_design.cli import options as o
+from actuator_design.cli.common import JsonOption, console, emit_json
+from actuator_design.cli.present import present
+
+STUDY_FORMATS = ("parquet", "csv", "html")
+
+
+def _formats(text: str) -> list[str]:
+    from actuator_design.cli.common import split_list
+    from actuator_design.errors import UsageError
+
+    wanted = split_list([text]) or []
+    bad = [f for f in wanted if f not in STUDY_FORMATS]
+    if bad or not wanted:
+        raise UsageError(f"--format takes {', '.join(STUDY_FORMATS)} (comma-separated), not {text!r}")
+    return wanted
+
+
+def _progress(quiet: bool):
+    """A rich progress bar on stderr (files, rate, ETA, failures) when stderr is a terminal and not quiet."""
+    if quiet or not sys.stderr.isatty():
+        return None, None
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    bar = Progress(TextColumn("study"), BarColumn(), MofNCompleteColumn(),
+                   TextColumn("{task.fields[rate]:.1f} files/s"), TimeRemainingColumn(),
+                   TextColumn("{task.fields[failed]} failed"), console=console(stderr=True), transient=True)
+    task = bar.add_task("study", total=None, rate=0.0, failed=0)
+    import time
+
+    start = time.perf_counter()
+
+    def update(done, total, failed, cached):
+        elapsed = max(time.perf_counter() - start, 1e-9)
+        bar.update(task, completed=done, total=total, failed=failed, rate=(done - cached) / elapsed)
+
+    return bar, update
+
+
+def command(
+    sources: List[str] = typer.Argument(..., metavar="SOURCE...",
+                                        help="A manifest (.csv or .toml: file, actuator, condition, trial), a "
+                                             "directory or a quoted glob of rig recordings."),
+    pattern: Optional[str] = typer.Option(None, "--pattern", metavar="PATTERN",
+                                          help="Labels from paths of a directory or glob, e.g. "
+                                               "'{actuator}/{condition}/{trial}.csv' (default: actuator = file stem)."),
+    output: Path = typer.Option(Path("study"), "--output", "-o", metavar="DIR",
+                                help="Output directory: study.parquet, study.csv, study.html and the resume "
+                                     "cache (.study-cache)."),
+    formats: str = typer.Option("parquet,csv,html", "--format", metavar="FORMATS",
+                                help="Outputs, comma-separated: parquet, csv, html."),
+    workers: Optional[int] = typer.Option(None, "--workers", metavar="N",
+                                          help="Extract on a Dask LocalCluster of N processes (extra [dask])."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS",
+                                            help="Extract on the Dask cluster at ADDRESS (default: "
+                                                 "DASK_SCHEDULER_ADDRESS; extra [dask])."),
+    resume: bool = typer.Option(True, "--resume/--no-resume",
+                                help="Reuse finished recordings from the cache (keyed by SHA-256 and options)."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    envelope: Optional[str] = o.EnvelopeOption,
+    rows: Optional[List[str]] = o.RowsOption,
+    literature: Optional[List[Path]] = o.LiteratureFilesOption,
+    precision: str = o.PrecisionOption,
+    tolerance: float = o.ToleranceOption,
+    min_coverage: float = o.MinCoverageOption,
+    peak_margin: float = o.PeakMarginOption,
+    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
+    law: str = o.LawOption,
+    lo: Optional[float] = o.LoOption,
+    f0: Optional[float] = o.F0Option,
+    v_lo: Optional[float] = o.VLoOption,
+    bounds: str = o.BoundsOption,
+    isometric_below: float = o.IsometricBelowOption,
+    protocol: str = o.ProtocolOption,
+    window: Optional[List[str]] = o.WindowOption,
+    at_length: Optional[float] = o.AtLengthOption,
+    reader: Optional[str] = o.ReaderOption,
+    map_items: Optional[List[str]] = o.MapOption,
+    profile: Optional[Path] = o.ProfileOption,
+    sheet: Optional[str] = o.SheetOption,
+    force: bool = typer.Option(False, "--force", help="Replace existing output files."),
+    as_json: bool = JsonOption,
+) -> None:
+    """Import, extract, fit and check every recording of a study, pooled per actuator and condition.
+
+    One process reads every recording once (no per-file start-up), extracts its steady-state points,
+    pools the points of each actuator at each condition into one fit (eq 1 and Hill's eq 2 of Klute
+    et al. 2002, from merged sufficient statistics), scores it against the envelope and ranks the
+    groups. A failing recording is recorded with its error and the study goes on. Finished recordings
+    are cached next to the outputs, keyed by their SHA-256 and the rig and extract options, so an
+    interrupted study resumes where it stopped. Exit codes: 0 ok, 1 some recording or group failed,
+    2 usage (also --workers/--scheduler without the [dask] extra), 3 bad manifest (before any work),
+    5 output not written.
+    """
+    from actuator_design.work.options import PipelineOptions
+    from actuator_design.work.study.manifest import find_entries
+
+    wanted = _formats(formats)
+    options = PipelineOptions(rig=o.rig_options(reader, map_items, profile, sheet),
+                              extract=o.extract_options(protocol, window, at_length),
+                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below),
+                              envelope=o.envelope_options(envelope, rows, literature),
+                              compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
+                                                         eccentric_range))
+    if workers is not None or scheduler is not None:
+        from actuator_design.work.study.distributed import require_dask
+
+        require_dask()
+    entries = [entry for source in sources for entry in find_entries(source, pattern)]
+    from actuator_design.report.study_outputs import check_study_outputs, write_study_outputs
+    from actuator_design.work.study.run import run_study
+
+    paths = check_study_outputs(output, wanted, inputs=[e.file for e in entries], force=force)
+    bar, update = _progress(quiet or as_json)
+    if bar is not None:
+        bar.start()
+    try:
+        result = run_study(entries, options, cache_dir=output / ".study-cache" if resume else None,
+                           progress=update, workers=workers, scheduler=scheduler)
+    finally:
+        if bar is not None:
+            bar.stop()
+    written = write_study_outputs(result, paths, options.envelope.resolve())
+    if as_json:
+        emit_json(dict(result.to_dict(), files=[str(p) for p in written]))
+    else:
+        out = console()
+        present(out, result.presentation())
+        for path in written:
+            out.print(f"wrote {path}", markup=False)
+    if not result.ok:
+        raise typer.Exit(1)
