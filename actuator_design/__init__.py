@@ -21,7 +21,7 @@ __version__ = "0.1.0"
 #: The public API: name -> (module, attribute), imported lazily.
 _API = {name: ("actuator_design.api", name) for name in (
     "assess", "check", "envelope", "extract", "fit", "fit_force_length", "fit_force_velocity", "literature",
-    "predict_design", "read_rig", "search_designs", "write_report")}
+    "predict_design", "read_rig", "search_designs", "study", "write_report")}
 _API.update({
     "isometric_timing": ("actuator_design.work.physiology", "isometric_timing"),
     "analyze_work_loops": ("actuator_design.work.physiology", "analyze_work_loops"),

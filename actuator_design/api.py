@@ -271,5 +271,41 @@ def search_designs(space, *, budget: int | None = None, seed: int | None = None,
     return search(load_space(space), opts.envelope.resolve(), opts.compare, budget=budget, seed=seed)
 
 
+def study(sources, *, pattern: str | None = None, cache=None, workers: int | None = None,
+          scheduler: str | None = None, progress=None, **options):
+    """A batch study: every recording extracted once, pooled per actuator and condition, scored and ranked.
+
+    Parameters
+    ----------
+    sources : path-like, str or a sequence of them
+        Manifests (``.csv``/``.toml`` with ``file``, ``actuator``, ``condition``, ``trial``), directories
+        or globs of rig recordings.
+    pattern : str, optional
+        Labels from the paths of a directory or glob, e.g. ``"{actuator}/{condition}/{trial}.csv"``.
+    cache : path-like, optional
+        Resume cache directory: finished recordings (keyed by SHA-256 and options) are not redone.
+    workers, scheduler : optional
+        Run the per-recording stages on a Dask ``LocalCluster`` of ``workers`` processes, or on the
+        cluster at ``scheduler`` (extra ``[dask]``).
+    progress : callable, optional
+        ``progress(done, total, failed, cached)`` after each recording.
+    **options
+        The options of :func:`fit` and :func:`check` (``lo`` [m], ``law``, ``protocol``, ``envelope``, ...).
+
+    Returns
+    -------
+    StudyResult
+        ``to_frame()`` (the tidy table: one row per recording, point, and group and part, SI units in
+        the column names) and ``ranking()`` (one row per group, best first) are DataFrames.
+    """
+    from actuator_design.work.study.manifest import find_entries
+    from actuator_design.work.study.run import run_study
+
+    items = list(sources) if isinstance(sources, (list, tuple)) else [sources]
+    entries = [entry for item in items for entry in find_entries(item, pattern)]
+    return run_study(entries, _options(**options), cache_dir=cache, progress=progress, workers=workers,
+                     scheduler=scheduler)
+
+
 __all__ = ["assess", "check", "envelope", "extract", "fit", "fit_force_length", "fit_force_velocity",
-           "literature", "predict_design", "read_rig", "search_designs", "write_report"]
+           "literature", "predict_design", "read_rig", "search_designs", "study", "write_report"]

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-RATE_HZ = 2000.0
+RATE_HZ = 1000.0
 LO_M = 0.2
 #: Truth of each actuator: eq (1) coefficients, a/F0 and b/V0 (Hill), FLo [N] at 600 kPa, V0 [m/s].
 ACTUATORS = {

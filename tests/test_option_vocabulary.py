@@ -16,11 +16,11 @@ GROUPS = {"rig": o.RIG_OPTIONS, "extract": o.EXTRACT_OPTIONS, "fit": o.FIT_OPTIO
           "envelope": o.ENVELOPE_OPTIONS, "compare": o.COMPARE_OPTIONS}
 #: The commands expected in each group (a new command must be placed, or this test fails).
 EXPECTED = {
-    "rig": {"import", "inspect", "extract", "fit", "report", "timing", "workloop", "activation"},
-    "extract": {"extract", "fit", "report"},
-    "fit": {"fit", "report"},
-    "envelope": {"check", "report", "design predict", "design search"},
-    "compare": {"check", "report", "design predict", "design search"},
+    "rig": {"import", "inspect", "extract", "fit", "report", "timing", "workloop", "activation", "study"},
+    "extract": {"extract", "fit", "report", "study"},
+    "fit": {"fit", "report", "study"},
+    "envelope": {"check", "report", "design predict", "design search", "study"},
+    "compare": {"check", "report", "design predict", "design search", "study"},
 }
 
 

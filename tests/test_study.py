@@ -1,0 +1,189 @@
+"""Batch studies: a 200-file archive (four actuators, three pressures, isometric series and quick releases,
+eight broken recordings) with known truth, in process, on a Dask LocalCluster, interrupted and resumed;
+bad manifests refused before any work."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import actuator_design as ad
+from actuator_design.cli.main import main
+from study_fixtures import ACTUATORS, LO_M, PRESSURES_KPA, flo_n, fl_normalized, write_study
+
+N_BROKEN = 8
+#: Tolerances against the truth: eq (1) constants (absolute), a/F0 (absolute), FLo and V0 (relative).
+K_ABS, A_REL_ABS, F0_REL, V0_REL = 0.01, 0.005, 0.002, 0.01
+FITTED = ["k1", "k2", "k3", "lo [m]", "f0 [N]", "a_rel", "b_rel", "v0 [m/s]", "rms [N]", "r2", "n"]
+
+
+@pytest.fixture(scope="module")
+def archive(tmp_path_factory):
+    """192 good recordings and 8 broken ones (a header and two rows, no trial), 200 in the manifest."""
+    root = tmp_path_factory.mktemp("archive")
+    manifest, rows = write_study(root, repeats=8)
+    names = list(ACTUATORS)
+    lines = manifest.read_text(encoding="utf-8")
+    for i in range(N_BROKEN):
+        name = f"broken_{i}.csv"
+        (root / name).write_text("time [s],length [mm],force [N]\n0,200,1\n0.001,200,1\n", encoding="utf-8")
+        lines += f"{name},{names[i % 4]},{PRESSURES_KPA[i % 3]} kPa,broken-{i}\n"
+    manifest.write_text(lines, encoding="utf-8")
+    return manifest
+
+
+@pytest.fixture(scope="module")
+def in_process(archive, tmp_path_factory):
+    return ad.study(archive, lo=LO_M, cache=tmp_path_factory.mktemp("cache"))
+
+
+def _groups(result):
+    frame = result.to_frame()
+    return frame[frame.level == "group"].set_index(["actuator", "condition", "part"]).sort_index()
+
+
+def test_the_in_process_run_recovers_the_truth(in_process):
+    groups = _groups(in_process)
+    assert len(in_process.records) == 200 and len(in_process.groups) == 12
+    for actuator, truth in ACTUATORS.items():
+        peak = fl_normalized(actuator, 1.0)                     # FLo is the force at Lo
+        for pressure in PRESSURES_KPA:
+            fl = groups.loc[(actuator, f"{pressure} kPa", "force_length")]
+            fv = groups.loc[(actuator, f"{pressure} kPa", "force_velocity")]
+            assert fl["n"] == 8 * 5 and fv["n"] >= 8 * 5
+            np.testing.assert_allclose(fl[["k1", "k2", "k3"]].astype(float), np.array(truth["k"]) / peak, atol=K_ABS)
+            assert fl["f0 [N]"] == pytest.approx(flo_n(actuator, pressure) * peak, rel=F0_REL)
+            assert fv["a_rel"] == pytest.approx(truth["a_rel"], abs=A_REL_ABS)
+            assert fv["v0 [m/s]"] == pytest.approx(truth["v0_m_s"], rel=V0_REL)
+
+
+def test_failed_recordings_are_recorded_and_the_study_goes_on(in_process):
+    failed = in_process.failed
+    assert len(failed) == N_BROKEN and not in_process.ok
+    assert all(Path(r["entry"]["file"]).name.startswith("broken_") for r in failed)
+    assert all(r["error"].startswith(r["entry"]["file"]) for r in failed)
+    assert all(g.fit is not None and g.files == 16 for g in in_process.groups)
+    frame = in_process.to_frame()
+    files = frame[frame.level == "file"]
+    assert (files.status == "failed").sum() == N_BROKEN and files.error.notna().sum() == N_BROKEN
+    assert len(frame[frame.level == "trial"]) == 192 * 5
+
+
+def test_a_local_cluster_gives_the_same_table(archive, in_process):
+    pytest.importorskip("distributed")
+    on_dask = ad.study(archive, lo=LO_M, workers=2)
+    left, right = _groups(in_process), _groups(on_dask)
+    pd.testing.assert_frame_equal(left[FITTED], right[FITTED], check_exact=True)
+    same = [c for c in in_process.to_frame().columns if c not in ("seconds [s]", "cached")]
+    pd.testing.assert_frame_equal(in_process.to_frame()[same], on_dask.to_frame()[same], check_exact=True)
+
+
+def test_an_interrupted_study_resumes_without_redoing_finished_files(archive, in_process, tmp_path, monkeypatch):
+    from actuator_design.work.study import run
+
+    def interrupt(done, total, failed, cached):
+        if done == 100:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        ad.study(archive, lo=LO_M, cache=tmp_path, progress=interrupt)
+    assert len(list(tmp_path.glob("*.json"))) == 100
+    calls = []
+    original = run.extract_entry
+    monkeypatch.setattr(run, "extract_entry", lambda entry, *a: calls.append(entry.file) or original(entry, *a))
+    resumed = ad.study(archive, lo=LO_M, cache=tmp_path)
+    assert len(calls) == 100
+    assert sum(bool(r["cached"]) for r in resumed.records) == 100
+    assert not set(calls) & {r["entry"]["file"] for r in resumed.records if r["cached"]}
+    pd.testing.assert_frame_equal(_groups(in_process)[FITTED], _groups(resumed)[FITTED], check_exact=True)
+
+
+def test_a_changed_file_or_changed_options_are_redone(tmp_path):
+    root = tmp_path / "rigs"
+    manifest, rows = write_study(root, repeats=1, actuators=("pam-a",))
+    cache = tmp_path / "cache"
+    assert not any(r["cached"] for r in ad.study(manifest, lo=LO_M, cache=cache).records)
+    changed = root / rows[0]["file"]
+    changed.write_text(changed.read_text(encoding="utf-8").replace("0.00000,", "0.00000,", 1) + "\n",
+                       encoding="utf-8")
+    again = ad.study(manifest, lo=LO_M, cache=cache)
+    assert [r["cached"] for r in again.records] == [False] + [True] * (len(rows) - 1)
+    assert not any(r["cached"] for r in ad.study(manifest, lo=LO_M, cache=cache, protocol="isometric").records)
+
+
+# -- the command -----------------------------------------------------------------------------------------
+
+@pytest.fixture
+def small_dir(tmp_path):
+    root = tmp_path / "rigs"
+    write_study(root, repeats=1, actuators=("pam-a", "pam-b"))
+    (root / "manifest.csv").unlink()
+    return root
+
+
+def test_cli_on_a_directory_with_a_pattern_writes_the_table_and_summary(small_dir, tmp_path, capsys):
+    out = tmp_path / "out"
+    rc = main(["study", str(small_dir), "--pattern", "{actuator}_{condition}_{trial}.csv", "--lo", "200",
+               "-o", str(out), "--json"])
+    captured = capsys.readouterr()
+    assert rc == 0 and captured.err == ""                    # no progress bar when not a terminal
+    doc = json.loads(captured.out)
+    assert doc["recordings"] == 12 and len(doc["groups"]) == 6 and doc["failed"] == []
+    assert {g["condition"] for g in doc["groups"]} == {"200kPa", "400kPa", "600kPa"}
+    table = pd.read_parquet(out / "study.parquet")
+    csv = pd.read_csv(out / "study.csv")
+    assert len(table) == len(csv) == 12 + 12 * 5 + 6 * 2
+    assert {"length [m]", "force [N]", "velocity [m/s]", "lo [m]", "v0 [m/s]"} <= set(table.columns)
+    html = (out / "study.html").read_text(encoding="utf-8")
+    assert "<svg" in html and "pam-b" in html and "<script" not in html
+    assert len(list((out / ".study-cache").glob("*.json"))) == 12
+
+
+def test_cli_exit_1_when_a_recording_fails(small_dir, tmp_path, capsys):
+    (small_dir / "zz_broken.csv").write_text("time [s],length [mm],force [N]\n0,200,1\n", encoding="utf-8")
+    rc = main(["study", str(small_dir / "*.csv"), "--lo", "200", "-o", str(tmp_path / "out"), "--format", "csv"])
+    out = capsys.readouterr().out
+    assert rc == 1 and "failed:" in out and "zz_broken.csv" in out
+
+
+@pytest.mark.parametrize("body, where, words", [
+    ("file,actuator,condition,trial,colour\n{good},a,1,1,red\n", "line 1", "unknown column 'colour'"),
+    ("file,actuator,condition,trial\n{good},a,1,1\nmissing.csv,a,1,2\n", "line 3", "'missing.csv' not found"),
+    ("file,actuator,condition,trial\n{good},a,1,1\n{other},a,1,1\n", "line 3", "is listed twice (first at line 2)"),
+    ("file,actuator,condition,trial\n{good},a,1,1\n{good},b,1,1\n", "line 3", "is listed twice"),
+])
+def test_bad_manifests_exit_3_before_any_work_naming_the_line(small_dir, tmp_path, capsys, body, where, words):
+    good, other = sorted(small_dir.glob("*.csv"))[:2]
+    manifest = tmp_path / "manifest.csv"
+    manifest.write_text(body.format(good=good, other=other), encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["study", str(manifest), "-o", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert f"{manifest}: {where}: " in err and words in err
+    assert not out.exists()
+
+
+def test_toml_manifest_and_its_line_numbers(small_dir, tmp_path, capsys):
+    good = sorted(small_dir.glob("*isometric*.csv"))
+    manifest = tmp_path / "study.toml"
+    text = "".join(f'[[recording]]\nfile = "{p}"\nactuator = "{p.name.split("_")[0]}"\n'
+                   f'condition = "{p.name.split("_")[1]}"\ntrial = "iso"\n\n' for p in good)
+    manifest.write_text(text, encoding="utf-8")
+    result = ad.study(manifest, lo=LO_M)
+    assert [r["entry"]["line"] for r in result.records] == [1 + 6 * i for i in range(len(good))]
+    assert all(g.fit.force_length is not None and g.fit.force_velocity is None for g in result.groups)
+    manifest.write_text(text + '[[recording]]\nfile = "nowhere.csv"\nactuator = "x"\n', encoding="utf-8")
+    assert main(["study", str(manifest), "-o", str(tmp_path / "out")]) == 3
+    assert f"line {1 + 6 * len(good)}:" in capsys.readouterr().err
+
+
+def test_workers_without_dask_exit_2_naming_the_extra(small_dir, tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    assert main(["study", str(small_dir), "--workers", "2", "-o", str(tmp_path / "out")]) == 2
+    assert "actuator_design[dask]" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
