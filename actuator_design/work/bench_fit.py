@@ -146,6 +146,19 @@ def _trace(table, trial, point, index: int, source: str) -> TrialTrace:
                       window_s=tuple(point.window_s), point=index)
 
 
+def extract_found(table, path: Path, options: PipelineOptions):
+    """The extract stage for one recording, points only: the
+    :class:`~actuator_design.domain.points.Extraction` of ``table`` (see :func:`extract_recording`)."""
+    from actuator_design.work.extract import extract_table
+    from actuator_design.work.rigs.mapping import coerce_profile
+
+    extract, profile = options.extract, options.rig.profile
+    windows = list(extract.window or ()) or None
+    return extract_table(table, protocol=extract.protocol, window=windows, settings=extract.settings(),
+                         source=str(path),
+                         profile_protocol=coerce_profile(profile).protocol if profile is not None else None)
+
+
 def extract_recording(table, path: Path, options: PipelineOptions, first_index: int = 0):
     """The extract stage for one recording: its points, the trials that gave none, and their traces.
 
@@ -167,15 +180,10 @@ def extract_recording(table, path: Path, options: PipelineOptions, first_index: 
         ``(extraction, traces)``: an :class:`~actuator_design.domain.points.Extraction` and the
         :class:`~actuator_design.domain.assessment.TrialTrace` of each point's trial.
     """
-    from actuator_design.work.extract import extract_table
     from actuator_design.work.extract.trials import find_trials
-    from actuator_design.work.rigs.mapping import coerce_profile
 
-    extract, profile = options.extract, options.rig.profile
-    windows = list(extract.window or ()) or None
-    found = extract_table(table, protocol=extract.protocol, window=windows, settings=extract.settings(),
-                          source=str(path),
-                          profile_protocol=coerce_profile(profile).protocol if profile is not None else None)
+    found = extract_found(table, path, options)
+    windows = list(options.extract.window or ()) or None
     trials = {t.trial: t for t in find_trials(table, windows=windows, source=str(path))}
     traces = [_trace(table, trials[p.trial], p, first_index + i, options.display(path))
               for i, p in enumerate(found.points) if p.trial in trials]
@@ -358,5 +366,5 @@ def _with_samples(report: FitReport, points, options: PipelineOptions, source: s
                    force_velocity_samples=built.curve if built is not None else None)
 
 
-__all__ = ["BenchData", "DISPLAY_ROWS", "extract_points", "extract_recording", "fit_bench", "fit_point_sets",
-           "points_table"]
+__all__ = ["BenchData", "DISPLAY_ROWS", "extract_found", "extract_points", "extract_recording", "fit_bench",
+           "fit_point_sets", "open_recording", "points_table"]

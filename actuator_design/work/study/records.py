@@ -65,7 +65,7 @@ def extract_entry(entry: StudyEntry, options: PipelineOptions, sha256: str | Non
         The record (module doc).
     """
     from actuator_design.digest import file_sha256
-    from actuator_design.work.bench_fit import extract_recording, open_recording
+    from actuator_design.work.bench_fit import extract_found, open_recording
 
     start = time.perf_counter()
     path = Path(entry.file)
@@ -73,7 +73,7 @@ def extract_entry(entry: StudyEntry, options: PipelineOptions, sha256: str | Non
               "skipped": []}
     try:
         record["sha256"] = sha256 or file_sha256(path)
-        found, _ = extract_recording(open_recording(path, options).table(), path, options)
+        found = extract_found(open_recording(path, options).table(), path, options)
         record["points"] = [point_record(p) for p in found.points]
         record["skipped"] = [s.reason for s in found.skipped]
         if not any(p.role == "active" for p in found.points):
