@@ -187,3 +187,10 @@ def test_workers_without_dask_exit_2_naming_the_extra(small_dir, tmp_path, capsy
     assert main(["study", str(small_dir), "--workers", "2", "-o", str(tmp_path / "out")]) == 2
     assert "actuator_design[dask]" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_overlapping_sources_are_refused_before_any_work(small_dir, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["study", str(small_dir), str(small_dir / "*.csv"), "-o", str(out)]) == 3
+    assert "listed twice (the sources overlap)" in capsys.readouterr().err
+    assert not out.exists()

@@ -103,7 +103,7 @@ def command(
     5 output not written.
     """
     from actuator_design.work.options import PipelineOptions
-    from actuator_design.work.study.manifest import find_entries
+    from actuator_design.work.study.manifest import check_distinct, find_entries
 
     wanted = _formats(formats)
     options = PipelineOptions(rig=o.rig_options(reader, map_items, profile, sheet),
@@ -117,6 +117,7 @@ def command(
 
         require_dask()
     entries = [entry for source in sources for entry in find_entries(source, pattern)]
+    check_distinct(entries)
     from actuator_design.report.study_outputs import check_study_outputs, write_study_outputs
     from actuator_design.work.study.run import run_study
 

@@ -192,4 +192,21 @@ def find_entries(source, pattern: str | None = None) -> list[StudyEntry]:
     return _labelled(files, base, pattern, text)
 
 
-__all__ = ["COLUMNS", "find_entries", "read_manifest"]
+def check_distinct(entries) -> None:
+    """Refuse entries that name one file twice (sources that overlap), before any work.
+
+    Raises
+    ------
+    ValidationError
+        Naming the file.
+    """
+    seen = set()
+    for entry in entries:
+        key = str(Path(entry.file).resolve())
+        if key in seen:
+            raise ValidationError("the recording is listed twice (the sources overlap); give each recording "
+                                  "once", source=entry.file)
+        seen.add(key)
+
+
+__all__ = ["COLUMNS", "check_distinct", "find_entries", "read_manifest"]

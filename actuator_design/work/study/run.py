@@ -18,6 +18,7 @@ from actuator_design.domain.study import GroupResult, StudyResult
 from actuator_design.errors import ActuatorDesignError
 from actuator_design.work.options import PipelineOptions
 from actuator_design.work.study.cache import RecordCache
+from actuator_design.work.study.manifest import check_distinct
 from actuator_design.work.study.records import extract_entry, options_key, point_from_record
 
 
@@ -105,9 +106,15 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
     Returns
     -------
     StudyResult
+
+    Raises
+    ------
+    ValidationError
+        Two entries name the same file (before any work).
     """
     options = options or PipelineOptions()
     entries = list(entries)
+    check_distinct(entries)
     records = _records(entries, options, RecordCache(cache_dir, options_key(options)), progress, workers, scheduler)
     members: dict = {}
     for entry, record in zip(entries, records):
