@@ -194,3 +194,10 @@ def test_overlapping_sources_are_refused_before_any_work(small_dir, tmp_path, ca
     assert main(["study", str(small_dir), str(small_dir / "*.csv"), "-o", str(out)]) == 3
     assert "listed twice (the sources overlap)" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_the_scheduler_address_comes_from_the_environment(small_dir, tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", "tcp://127.0.0.1:8786")
+    assert main(["study", str(small_dir), "-o", str(tmp_path / "out")]) == 2
+    assert "actuator_design[dask]" in capsys.readouterr().err

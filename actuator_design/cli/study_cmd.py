@@ -61,7 +61,7 @@ def command(
                                 help="Outputs, comma-separated: parquet, csv, html."),
     workers: Optional[int] = typer.Option(None, "--workers", metavar="N",
                                           help="Extract on a Dask LocalCluster of N processes (extra [dask])."),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS",
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", envvar="DASK_SCHEDULER_ADDRESS",
                                             help="Extract on the Dask cluster at ADDRESS (default: "
                                                  "DASK_SCHEDULER_ADDRESS; extra [dask])."),
     resume: bool = typer.Option(True, "--resume/--no-resume",
