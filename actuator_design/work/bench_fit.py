@@ -146,6 +146,19 @@ def _trace(table, trial, point, index: int, source: str) -> TrialTrace:
                       window_s=tuple(point.window_s), point=index)
 
 
+def extract_found(table, path: Path, options: PipelineOptions):
+    """The extract stage for one recording, points only: the
+    :class:`~actuator_design.domain.points.Extraction` of ``table`` (see :func:`extract_recording`)."""
+    from actuator_design.work.extract import extract_table
+    from actuator_design.work.rigs.mapping import coerce_profile
+
+    extract, profile = options.extract, options.rig.profile
+    windows = list(extract.window or ()) or None
+    return extract_table(table, protocol=extract.protocol, window=windows, settings=extract.settings(),
+                         source=str(path),
+                         profile_protocol=coerce_profile(profile).protocol if profile is not None else None)
+
+
 def extract_recording(table, path: Path, options: PipelineOptions, first_index: int = 0):
     """The extract stage for one recording: its points, the trials that gave none, and their traces.
 
@@ -167,19 +180,20 @@ def extract_recording(table, path: Path, options: PipelineOptions, first_index: 
         ``(extraction, traces)``: an :class:`~actuator_design.domain.points.Extraction` and the
         :class:`~actuator_design.domain.assessment.TrialTrace` of each point's trial.
     """
-    from actuator_design.work.extract import extract_table
     from actuator_design.work.extract.trials import find_trials
-    from actuator_design.work.rigs.mapping import coerce_profile
 
-    extract, profile = options.extract, options.rig.profile
-    windows = list(extract.window or ()) or None
-    found = extract_table(table, protocol=extract.protocol, window=windows, settings=extract.settings(),
-                          source=str(path),
-                          profile_protocol=coerce_profile(profile).protocol if profile is not None else None)
+    found = extract_found(table, path, options)
+    windows = list(options.extract.window or ()) or None
     trials = {t.trial: t for t in find_trials(table, windows=windows, source=str(path))}
     traces = [_trace(table, trials[p.trial], p, first_index + i, options.display(path))
               for i, p in enumerate(found.points) if p.trial in trials]
     return found, traces
+
+
+def open_recording(path: Path, options: PipelineOptions):
+    """The load stage for one file: the bench stream :func:`~actuator_design.work.rigs.open_bench` gives,
+    read with ``options.rig``."""
+    return _open(path, options)
 
 
 def _open(path: Path, options: PipelineOptions):
@@ -283,6 +297,48 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
     return BenchData(report, display.table(columns), tuple(traces), tuple(metadata))
 
 
+def fit_point_sets(point_sets, options: PipelineOptions, source: str) -> FitReport:
+    """The fit stage on points already extracted, one set per recording, pooled into one fit.
+
+    Each set becomes one chunk of :func:`~actuator_design.work.fitting.table.fit_table`, so the
+    force-length fit is solved from the recordings' sufficient statistics merged exactly, as
+    :func:`fit_bench` pools its files; the report owns the points and their measured force-velocity
+    samples.
+
+    Parameters
+    ----------
+    point_sets : sequence of sequence of BenchPoint
+        The points of each recording, in the order they are pooled.
+    options : PipelineOptions
+        ``options.fit`` applies.
+    source : str
+        Named in messages and stored in the report.
+
+    Returns
+    -------
+    FitReport
+
+    Raises
+    ------
+    InputFileError
+        No set holds an active point.
+    ValidationError, FitError
+        As :func:`fit_bench`.
+    """
+    tables = [points_table(points) for points in point_sets if any(p.role == "active" for p in points)]
+    if not tables:
+        raise InputFileError("no steady-state points were extracted; check the recordings' trials with "
+                             "`actuator-design extract`", source=source)
+    if any("velocity" in t.columns for t in tables):
+        for table in tables:
+            if "velocity" not in table.columns:
+                table["velocity"] = 0.0
+    if not all("activation" in t.columns for t in tables):
+        tables = [t.drop(columns="activation", errors="ignore") for t in tables]
+    points = [p for points in point_sets for p in points]
+    return _with_samples(_fit(tables, options, source), points, options, source)
+
+
 def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
     """Fit the chunks with ``options.fit``. Hill's law may not describe an actuator at all (a damper's
     ``v|v|`` force is concave where Hill's hyperbola is convex): with ``law="both"`` a failed Hill fit
@@ -310,4 +366,5 @@ def _with_samples(report: FitReport, points, options: PipelineOptions, source: s
                    force_velocity_samples=built.curve if built is not None else None)
 
 
-__all__ = ["BenchData", "DISPLAY_ROWS", "extract_points", "extract_recording", "fit_bench", "points_table"]
+__all__ = ["BenchData", "DISPLAY_ROWS", "extract_found", "extract_points", "extract_recording", "fit_bench",
+           "fit_point_sets", "open_recording", "points_table"]
