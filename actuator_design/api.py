@@ -19,6 +19,7 @@ Example
 from __future__ import annotations
 
 import os
+from pathlib import Path
 from typing import Mapping, Sequence
 
 from actuator_design.work.options import (
@@ -179,7 +180,9 @@ def _candidate(candidate):
     if isinstance(candidate, Candidate):
         return candidate
     if isinstance(candidate, FitReport):
-        return Candidate.from_fit(candidate, name=candidate.source or "fit", sources=(candidate.source or "fit",))
+        sources = (candidate.source or "fit").split(", ")
+        name = Path(sources[0]).stem + (f" (+{len(sources) - 1} inputs)" if len(sources) > 1 else "")
+        return Candidate.from_fit(candidate, name=name, sources=(candidate.source or "fit",))
     if isinstance(candidate, Mapping):
         return candidate_from_mapping(candidate, source="parameters", name=str(candidate.get("name", "candidate")))
     return load_candidate_spec(os.fspath(candidate))

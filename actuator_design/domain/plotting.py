@@ -18,7 +18,7 @@ def axes(ax=None):
         return ax
     import matplotlib.pyplot as plt
 
-    return plt.subplots(figsize=(6, 4))[1]
+    return plt.subplots(figsize=(6, 4), layout="constrained")[1]
 
 
 def draw_band(ax, band, label: str = "literature band"):

@@ -239,6 +239,9 @@ class Score(Reporting):
         colours = {PASS: "tab:green", FAIL: "tab:red", NOT_ASSESSED: "0.6"}
         names = [c.name for c in self.criteria]
         ax.barh(names, [c.quality for c in self.criteria], color=[colours[c.status] for c in self.criteria])
+        for i, c in enumerate(self.criteria):  # a failure scores near 0: say so where its bar would be
+            if c.passed is not True:
+                ax.text(max(c.quality, 0.0) + 0.01, i, c.status, va="center", fontsize="small", color=colours[c.status])
         ax.set_xlim(0, 1)
         ax.invert_yaxis()
         ax.set_xlabel("quality (contribution to the score)")

@@ -78,7 +78,7 @@ def _section_indices(lines: list[str], source) -> dict[str, int]:
                 found[key] = i
     if "data" not in found:
         raise InputFileError("no 'Test Data in Volts:' section in the first part of the file; the file is "
-                             "truncated or not a DMC data file (give --format to choose another reader)",
+                             "truncated or not a DMC data file (give --reader to choose another reader)",
                              source=source)
     return found
 
@@ -200,7 +200,7 @@ def open_source(probe: FileProbe) -> RigSource:
     lines = probe.head_lines()
     if not lines or not _SIGNATURE.match(lines[0].strip().lstrip("\ufeff")):
         raise InputFileError("first line is not a DMC signature like 'DMCv5.3 Data File'; this is not an "
-                             "Aurora .ddf file (give --format to choose another reader)", source=source,
+                             "Aurora .ddf file (give --reader to choose another reader)", source=source,
                              where="line 1")
     sections = _section_indices(lines, source)
     ends = sorted(sections.values()) + [len(lines)]

@@ -101,7 +101,7 @@ def open_table(probe: FileProbe, *, reader: str, reader_version: str) -> RigSour
     """
     source = probe.path
     if probe.encoding is None:
-        raise InputFileError("file holds binary data, not a text table; give --format xlsx, tdms or "
+        raise InputFileError("file holds binary data, not a text table; give --reader xlsx, tdms or "
                              "parquet if it is one of those, or export the data as CSV", source=source)
     lines = probe.head_lines()
     stored = _stored_metadata(lines, source)

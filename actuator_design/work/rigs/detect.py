@@ -1,4 +1,4 @@
-"""Choose the reader for a file from its content; ``--format`` (or a profile's ``format``) overrides.
+"""Choose the reader for a file from its content; ``--reader`` (or a profile's ``format``) overrides.
 
 Binary formats are recognized by their magic bytes (parquet ``PAR1``, TDMS ``TDSm``, xlsx = zip with
 ``xl/workbook.xml``), text formats by their first line (Aurora ``DMC... Data File``) or their layout
@@ -21,7 +21,7 @@ READERS = {
     parquet.READER: parquet,
 }
 
-#: Short names accepted by ``--format``.
+#: Short names accepted by ``--reader``.
 ALIASES = {"aurora": "aurora_ddf", "ddf": "aurora_ddf", "dmc": "aurora_ddf", "csv": "csv_generic",
            "tidy": "csv_generic", "bluehill": "bluehill_csv", "instron": "bluehill_csv",
            "excel": "xlsx", "labview": "tdms", "pq": "parquet"}
@@ -37,7 +37,7 @@ _OTHER_MAGIC = {
 
 
 def format_name(name: str) -> str:
-    """Canonical reader name for a ``--format`` value.
+    """Canonical reader name for a ``--reader`` value.
 
     Raises
     ------
@@ -77,7 +77,7 @@ def detect_format(probe: FileProbe) -> str:
             raise InputFileError(f"file is {what}", source=probe.path)
     if probe.encoding is None:
         raise InputFileError("file holds binary data of no supported format (Aurora .ddf, CSV, Bluehill "
-                             "CSV, xlsx, TDMS, parquet); check the file or give --format",
+                             "CSV, xlsx, TDMS, parquet); check the file or give --reader",
                              source=probe.path)
     if aurora_ddf.sniff(probe):
         return aurora_ddf.READER

@@ -90,7 +90,7 @@ class FileProbe:
         """The head decoded with :attr:`encoding` (undecodable tail bytes of a cut head dropped)."""
         if self.encoding is None:
             raise InputFileError("file holds binary data, not text in UTF-8 or cp1252; export the rig data "
-                                 "as UTF-8 CSV, or give --format for a binary format", source=self.path)
+                                 "as UTF-8 CSV, or give --reader for a binary format", source=self.path)
         return self.head.decode(self.encoding, errors="ignore" if not self.complete else "strict")
 
     def head_lines(self) -> list[str]:
