@@ -1,5 +1,5 @@
 """Candidates with measured force-velocity samples beside (or instead of) a Hill fit, and how the bench
-chain builds those samples (actuator_design.work.extract.force_velocity_samples)."""
+chain builds those samples (tests/test_fv_normalization.py)."""
 
 from __future__ import annotations
 
@@ -8,10 +8,8 @@ import pytest
 
 from actuator_design.domain.candidate import Candidate, ForceVelocityParameters, SampledCurve
 from actuator_design.domain.envelope import get_envelope
-from actuator_design.domain.points import BenchPoint
 from actuator_design.models import hill_force_normalized
 from actuator_design.work.compare.score import score_candidate
-from actuator_design.work.extract.force_velocity_samples import force_velocity_samples, unloaded_velocity
 
 
 @pytest.fixture(scope="module")
@@ -74,32 +72,3 @@ def test_combining_two_sources_of_samples_is_an_error():
     a = Candidate("a", force_velocity_samples=_hill_samples(0.25, 0.25))
     with pytest.raises(ValidationError):
         a.combined(Candidate("b", force_velocity_samples=_hill_samples(0.3, 0.3)))
-
-
-def test_unloaded_velocity_is_the_line_through_the_two_fastest_points():
-    # F = 100 - 50 V exactly: the line meets F = 0 at V = 2
-    assert unloaded_velocity([0.2, 1.0, 1.5], [90.0, 50.0, 25.0]) == pytest.approx(2.0, rel=1e-12)
-    assert unloaded_velocity([1.0], [50.0]) is None
-    assert unloaded_velocity([1.0, 1.5], [50.0, 60.0]) is None
-
-
-def _release(trial, v, force, hold=200.0, activation=6e5):
-    return BenchPoint("isotonic", "active", "x.tdms", trial, (0.0, 0.01), 0.3, force, v, activation, "Pa",
-                      diagnostics={"isometric_force_n": hold})
-
-
-def test_samples_are_normalized_by_the_hold_force_and_the_extrapolated_vlo():
-    points = [_release(1, 0.5, 150.0), _release(2, 1.5, 50.0), _release(3, 1.9, 10.0)]
-    built = force_velocity_samples(points)
-    assert built.v_lo_m_s == pytest.approx(1.9 + 10.0 * 0.4 / 40.0)
-    assert built.curve.x == pytest.approx(np.r_[0.0, 0.5, 1.5, 1.9] / built.v_lo_m_s)
-    assert built.curve.f == pytest.approx([1.0, 0.75, 0.25, 0.05])
-    assert built.curve.scales["f0_n"] == 200.0
-    given = force_velocity_samples(points, v_lo=4.0)
-    assert given.v_lo_method == "given" and given.curve.x[-1] == pytest.approx(1.9 / 4.0)
-
-
-def test_samples_are_not_built_when_the_fastest_release_is_too_heavy():
-    built = force_velocity_samples([_release(1, 0.1, 180.0), _release(2, 0.2, 160.0)])
-    assert built.curve is None and "VLo cannot be extrapolated" in built.notes[-1]
-    assert force_velocity_samples([]) is None

@@ -181,34 +181,50 @@ def _excursion(assessment):
     return next(c for c in assessment.score.criteria if c.name == "force_velocity.band.excursion")
 
 
-def _true_samples(truth, variant, campaign):
-    """The generator's true quasi-steady points at the measured lengths, normalized as the chain does
-    (F/F0 with the true hold force + offset; VLo on the line through the two fastest, to F = 0)."""
-    offset = truth["recording"]["force_offset_n"]
+def _true_fl(truth, variant, length):
+    """The generator's true active isometric force [N] at the release pressure at ``length`` [m]: the
+    quadratic through its five true holds (Tondu-Lopez statics are quadratic in length)."""
+    rows = [r for r in truth["variants"][variant]["isometric"]
+            if r["pressure_pa"] == truth["campaign"]["release_pressure_pa"]]
+    c = np.polyfit([r["length_m"] for r in rows], [r["active_force_n"] for r in rows], 2)
+    return np.polyval(c, length)
+
+
+def _true_passive(truth, length):
+    """The generator's true passive (bladder) force [N] at ``length`` [m]."""
+    m = truth["muscle"]
+    return m["bladder_stiffness_n_per_m"] * np.maximum(np.asarray(length) - m["bladder_slack_length_m"], 0.0)
+
+
+def _true_samples(truth, variant, campaign, v_lo):
+    """The generator's true quasi-steady points at the measured lengths, normalized as the chain does:
+    f = (load - passive(L)) / FL(L) at each release's length, v = V / ``v_lo``."""
     release = sorted((p for p in campaign[variant] if p.protocol == "isotonic"), key=lambda p: p.trial)
     rows = sorted(truth["variants"][variant]["quick_release"], key=lambda r: r["trial"])
+    length = np.array([p.length_m for p in release])
     v = np.array([np.interp(p.length_m, r["steady_velocity_table"]["length_m"],
                             r["steady_velocity_table"]["velocity_m_s"]) for p, r in zip(release, rows)])
-    force = np.array([r["load_n"] + offset for r in rows])
-    f0 = truth["variants"][variant]["quick_release_isometric_force_n"] + offset
+    f = (np.array([r["load_n"] for r in rows]) - _true_passive(truth, length)) / _true_fl(truth, variant, length)
     order = np.argsort(v)
-    v, force = v[order], force[order]
-    v_lo = v[-1] + force[-1] * (v[-1] - v[-2]) / (force[-2] - force[-1])
-    return np.r_[0.0, v / v_lo], np.r_[1.0, force / f0]
+    return np.r_[0.0, v[order] / v_lo], np.r_[1.0, f[order]]
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_chain_scores_the_measured_force_velocity_curve(assessed, campaign, truth, variant):
     """Both variants are judged on their measured samples, which match the generator's true points
-    (normalized the same way) within 0.02 F0 at the same V/VLo (0.035 V/VLo: VLo is extrapolated through
-    the two fastest releases, whose measured tension exceeds the load by the lever's m*a)."""
+    normalized the same way (by the true FL at each release's length, the true passive force
+    subtracted) within the load tolerance over FL (the lever's m*a) and the velocity tolerance, at the
+    chain's VLo (the fitted Hill V0)."""
     a = assessed[variant]
     samples = a.candidate.force_velocity_samples
     assert samples is not None and samples.x[0] == 0.0 and samples.f[0] == 1.0
     assert samples.x.size == 1 + len(truth["campaign"]["loads_n"])
-    x_true, f_true = _true_samples(truth, variant, campaign)
-    assert np.max(np.abs(samples.x - x_true)) < 0.035
-    assert np.max(np.abs(samples.f - f_true)) < 0.02
+    v_lo = samples.scales["v0_mm_s"] * 1e-3
+    assert v_lo == pytest.approx(a.fit.force_velocity.refined.v0_m_s, rel=1e-12)
+    x_true, f_true = _true_samples(truth, variant, campaign, v_lo)
+    assert np.all(np.abs(samples.x - x_true) <= VELOCITY_REL_TOL[variant] * x_true + 1e-12)
+    fl_min = _true_fl(truth, variant, min(p.length_m for p in campaign[variant] if p.protocol == "isotonic"))
+    assert np.max(np.abs(samples.f - f_true)) < LOAD_TOL_N[variant] / fl_min
     assert _excursion(a).passed is not None          # assessed for both, whatever the fit did
     fv_points = a.points_of("force_velocity")
     assert fv_points and fv_points[0].x == tuple(samples.x)
@@ -247,12 +263,12 @@ def generator():
 def _quasi_steady_excursion(generator, damper_coefficient):
     """Largest excursion [FLo] above the force-velocity band of the generator's quasi-steady release
     points at the release length, with a parallel orifice damper of ``damper_coefficient`` [N s²/m²]
-    (0: bare), normalized as the chain does (F/F0, VLo through the two fastest points to F = 0)."""
+    (0: bare), normalized as the chain does (F/FL at the release length, where FL = F0; VLo the V0 of
+    Hill's law fitted to the points)."""
     from scipy.optimize import brentq
 
     from actuator_design.domain.envelope import get_envelope
     from actuator_design.models.damping import orifice_damper
-    from actuator_design.work.extract.force_velocity_samples import unloaded_velocity
 
     c = generator.CAMPAIGN
     length, pressure = c["release_length_m"], c["release_pressure_pa"]
@@ -263,7 +279,7 @@ def _quasi_steady_excursion(generator, damper_coefficient):
     f0 = tension(0.0)
     loads = np.array(c["load_fractions"]) * f0
     velocity = np.array([brentq(lambda v, w=w: tension(v) - w, 1e-9, 20.0, xtol=1e-12) for w in loads])
-    v_lo = unloaded_velocity(velocity, loads)
+    v_lo = fit_force_velocity(np.r_[0.0, velocity], np.r_[f0, loads], f0=f0).refined.v0_m_s
     x = np.r_[0.0, velocity / v_lo][::-1]
     f = np.r_[1.0, loads / f0][::-1]
     order = np.argsort(x)

@@ -16,12 +16,16 @@ Dict layout (``schema_version`` 1)::
      "notes": [...],
      "points": [{protocol, role, source, trial, window_s, length_mm, force_n, velocity_mm_s, ...}] | null,
      "force_velocity_samples": {"kind": "sampled", "curve": "force_velocity", "samples": [[v, f], ...],
-                                "scales": {...}, ...} | null}
+                                "scales": {...}, ...} | null,
+     "normalization": {rule, force, f0_n, v_lo_mm_s, v_lo_source, passive_subtraction} | null}
 
 ``points`` are the extracted points a fit of rig recordings rests on
 (:class:`~actuator_design.domain.points.BenchPoint`), and ``force_velocity_samples`` the measured
 force-velocity curve built from them, which the comparator scores; both are null for a fit of a
-table of points. They are read back with the fit, so ``check FIT.json`` scores exactly what
+table of points. ``normalization`` states the one rule the fit, the samples and the comparator share
+(:mod:`actuator_design.work.fitting.normalization`): FL at each point's length, which force F0 is
+(``"active"`` or ``"total"``), VLo and where it came from (``"fitted Hill V0"`` or ``"given target"``),
+and what passive subtraction was done. They are read back with the fit, so ``check FIT.json`` scores exactly what
 ``report`` scores.
 
 ``rms`` is the residual RMS of the normalized force (F/FLo) and ``rms_n`` the same in newtons.
@@ -76,6 +80,7 @@ class FitReport(Reporting):
     notes: tuple = ()
     points: tuple | None = None
     force_velocity_samples: object = None
+    normalization: dict | None = None
 
     def to_dict(self) -> dict:
         activation = None
@@ -88,7 +93,8 @@ class FitReport(Reporting):
                 "activation": activation, "notes": list(self.notes),
                 "points": None if self.points is None else [p.to_dict() for p in self.points],
                 "force_velocity_samples": (None if self.force_velocity_samples is None
-                                           else self.force_velocity_samples.to_dict())}
+                                           else self.force_velocity_samples.to_dict()),
+                "normalization": None if self.normalization is None else dict(self.normalization)}
 
     def __repr__(self) -> str:
         parts = []
@@ -155,7 +161,8 @@ class FitReport(Reporting):
                 tuple(LevelFit.from_dict(level) for level in activation.get("levels", ())),
                 None if activation.get("maximal") is None else float(activation["maximal"]),
                 activation.get("unit"), data.get("source"), tuple(data.get("notes", ())),
-                _points_from_list(data.get("points")), samples_from_dict(data.get("force_velocity_samples")))
+                _points_from_list(data.get("points")), samples_from_dict(data.get("force_velocity_samples")),
+                data.get("normalization"))
         except (KeyError, TypeError, ValueError) as exc:
             raise InputFileError(f"fit result is incomplete or malformed ({type(exc).__name__}: {exc}); "
                                  "rewrite it with `actuator-design fit -o`", source=source) from None

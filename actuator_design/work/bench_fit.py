@@ -269,6 +269,9 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
             streams.append(stream.chunks if stream else [item])
     sources = list(streams)
     if points:
+        from actuator_design.work.extract.passive import subtract_passive_releases
+
+        points = subtract_passive_releases(points, options.extract.subtract_passive)
         sources.append([points_table(points)])
         columns.update(sources[-1][0].columns)
     source = ", ".join(options.display_names.get(str(name), str(name)) for name, _ in items)
@@ -299,15 +302,38 @@ def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
 
 
 def _with_samples(report: FitReport, points, options: PipelineOptions, source: str) -> FitReport:
-    """The report owning its points and the measured force-velocity samples built from them."""
-    from actuator_design.work.extract.force_velocity_samples import force_velocity_samples
+    """The report owning its points, the measured force-velocity samples built from them and the fit,
+    and the normalization rule they share (:mod:`actuator_design.work.fitting.normalization`)."""
+    from actuator_design.work.extract.force_velocity_samples import force_quantity, force_velocity_samples
+    from actuator_design.work.fitting.normalization import RULE
 
     if not points:
         return report
-    built = force_velocity_samples(points, v_lo=options.fit.v_lo_m_s, source=source)
+    built = force_velocity_samples(points, report, v_lo=options.fit.v_lo_m_s, source=source)
     notes = tuple(report.notes) + (tuple(built.notes) if built is not None else ())
-    return replace(report, points=tuple(points), notes=notes,
+    if built is not None:
+        annotated = {(p.source, p.trial): p for p in built.points}
+        points = [annotated.get((p.source, p.trial), p) for p in points]
+    normalization = {
+        "rule": RULE, "force": force_quantity(points),
+        "f0_n": None if built is None else built.f0_n,
+        "v_lo_mm_s": None if built is None or built.v_lo_m_s is None else built.v_lo_m_s * 1e3,
+        "v_lo_source": None if built is None else built.v_lo_method,
+        "passive_subtraction": _passive_statement(points, options.extract.subtract_passive)}
+    return replace(report, points=tuple(points), notes=notes, normalization=normalization,
                    force_velocity_samples=built.curve if built is not None else None)
+
+
+def _passive_statement(points, subtract: bool) -> str:
+    """What passive subtraction was done, in one line for every output."""
+    if not subtract:
+        return "not done (switched off): total force is fitted and scored"
+    active = [p for p in points if p.role == "active"]
+    done = sum(p.passive_force_n is not None for p in active)
+    if done == 0:
+        return "none: the recordings have no unactivated data (0 kPa holds or pre-stimulus baseline); total force"
+    return (f"subtracted at {done} of {len(active)} active points (0 kPa holds at the same length, or the "
+            "pre-stimulus baseline)")
 
 
 __all__ = ["BenchData", "DISPLAY_ROWS", "extract_points", "extract_recording", "fit_bench", "points_table"]

@@ -8,7 +8,7 @@ appear only at the CLI and file edges.
 Stages and their options:
 
 - load: :class:`RigOptions` (reader, channel mapping, rig profile, worksheet);
-- extract: :class:`ExtractOptions` (protocol, explicit windows);
+- extract: :class:`ExtractOptions` (protocol, explicit windows, passive subtraction);
 - fit: :class:`FitOptions` (laws, Lo, FLo, VLo, bounds, the isometric velocity threshold);
 - score: :class:`EnvelopeOptions` (which envelope) and
   :class:`~actuator_design.work.compare.settings.CompareSettings` (how strictly);
@@ -78,18 +78,23 @@ class ExtractOptions:
         Length [m] at which isovelocity ramps are evaluated (None: each ramp's mid-length).
     strict : bool
         Refuse a point that carries a warning (an explicit window over an unsteady force).
+    subtract_passive : bool
+        Subtract the passive force measured without activation at each point's length (0 kPa holds, a
+        pre-stimulus baseline) from holds and releases; False keeps total force.
     """
 
     protocol: str = "auto"
     window: tuple | None = None
     at_length_m: float | None = None
     strict: bool = False
+    subtract_passive: bool = True
 
     def settings(self):
         """The extraction thresholds (:class:`~actuator_design.work.extract.points.ExtractSettings`)."""
         from actuator_design.work.extract import ExtractSettings
 
-        return ExtractSettings(at_length_m=self.at_length_m, strict=self.strict)
+        return ExtractSettings(at_length_m=self.at_length_m, strict=self.strict,
+                               subtract_passive=self.subtract_passive)
 
     def __post_init__(self):
         if self.protocol not in PROTOCOLS:

@@ -11,33 +11,27 @@ converges) still face the eq (3d)-(3e) bounds.
 
 Normalization (documented in data/README.md)
 --------------------------------------------
-- ``f = F / F0`` with ``F0`` the isometric force held just before each release at the release
-  length (the point's diagnostic ``isometric_force_n``; their mean over the releases). It is read
-  by the same load cell as the release force, so the load-cell offset and the passive force are
-  counted alike in both; the curve starts at the isometric point ``(v, f) = (0, 1)``.
-- ``v = V / VLo`` with VLo the *unloaded* shortening velocity, extrapolated from the data: the
-  straight line through the two fastest releases (in ``(V, F)``), continued to ``F = 0``. This is
-  the definition of VLo in eq (2) (maximal shortening velocity at Lo), estimated where the data
-  end; it needs no model, so it does not favour curves of any shape. It is trusted only when the
-  fastest release kept at most ``MAX_FASTEST_FORCE`` of F0 (the extrapolation then covers at most
-  that fraction of the force axis); otherwise VLo is not determined and the samples are not built.
-  A VLo stated by the experimenter (``v_lo``) replaces the estimate.
-- Isotonic points are taken over a short window at the window's mean length, which for a fast
-  release lies below the release length (a McKibben's force falls as it shortens, so such a point
-  reads low against F0 at the release length). The points are kept as measured and the lengths
-  they span are stated in the notes.
+One rule with the Hill fit (:mod:`actuator_design.work.fitting.normalization`):
+
+- ``f = F / FL(L)``: each release's force divided by FL at the release's own length, from the
+  force-length fit at the releases' activation level (eq 2 uses FL, the isometric force at the
+  instantaneous length). The raw force stays on the point (``force_n``), FL(L) and ``f`` are added
+  to its diagnostics (``fl_at_length_n``, ``force_over_fl``). F0 = FLo of that fit, the same quantity
+  (active or total force) as the force-length points; the curve starts at ``(v, f) = (0, 1)``.
+- ``v = V / VLo`` with VLo the V0 of the Hill fit at the maximal level (its linear limit's V0 when
+  the data are concave), unless a target VLo (``v_lo``) is given: then every actuator is judged
+  against that same target, and the velocities it does not reach are not assessed.
+- Isotonic points are taken over a short window at the window's mean length, the length FL is
+  evaluated at.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from actuator_design.domain.candidate import FORCE_VELOCITY, SampledCurve
-
-#: Largest F/F0 of the fastest release for which VLo is extrapolated from the data.
-MAX_FASTEST_FORCE = 0.3
 
 
 @dataclass(frozen=True)
@@ -47,100 +41,123 @@ class ForceVelocitySamples:
     Attributes
     ----------
     curve : SampledCurve or None
-        ``(v, f)`` samples, the isometric point ``(0, 1)`` first; None when VLo is not determined.
-    f0_n : float
-        F0 [N], the mean isometric force held before the releases.
+        ``(v, f)`` samples, the isometric point ``(0, 1)`` first; None when FL or VLo is unknown.
+    f0_n : float or None
+        F0 [N]: FLo of the force-length fit the releases were normalized by.
     v_lo_m_s : float or None
         VLo [m/s] used.
     v_lo_method : str
-        ``"extrapolated to F = 0 from the two fastest releases"`` or ``"given"``.
+        ``"fitted Hill V0"`` or ``"given target"``.
+    points : tuple of BenchPoint
+        The releases, each with ``fl_at_length_n`` and ``force_over_fl`` in its diagnostics.
     notes : tuple of str
-        Why the samples were not built, and points taken far from the release length.
+        How the samples were normalized, or why they were not built.
     """
 
     curve: SampledCurve | None
-    f0_n: float
+    f0_n: float | None
     v_lo_m_s: float | None
     v_lo_method: str
+    points: tuple = ()
     notes: tuple[str, ...] = ()
 
 
-def unloaded_velocity(velocity, force) -> float | None:
-    """VLo [m/s]: the line through the two fastest points ``(V, F)`` continued to ``F = 0``.
-
-    Parameters
-    ----------
-    velocity, force : array_like
-        Shortening velocities [m/s] (> 0) and forces [N] of the releases.
-
-    Returns
-    -------
-    float or None
-        None when fewer than two points or when force does not fall between them.
-    """
-    v = np.asarray(velocity, dtype=float)
-    f = np.asarray(force, dtype=float)
-    if v.size < 2:
-        return None
-    fast = np.argsort(v)[-2:]
-    (v1, v2), (f1, f2) = v[fast], f[fast]
-    if not (v2 > v1 and f2 < f1):
-        return None
-    return float(v2 + f2 * (v2 - v1) / (f1 - f2))
+def _releases(points) -> list:
+    """Active isotonic points with a velocity above 0, at the highest activation present, slowest first."""
+    releases = [p for p in points if p.protocol == "isotonic" and p.role == "active" and p.velocity_m_s > 0]
+    if releases and all(p.activation is not None for p in releases):
+        top = max(p.activation for p in releases)
+        releases = [p for p in releases if p.activation >= 0.99 * top]
+    return sorted(releases, key=lambda p: p.velocity_m_s)
 
 
-def force_velocity_samples(points, v_lo: float | None = None, source: str | None = None) -> ForceVelocitySamples | None:
+def _level_fit(fit, releases):
+    """The force-length fit of the level nearest the releases' activation (the maximal one without levels)."""
+    activations = [p.activation for p in releases if p.activation is not None]
+    levels = [lv for lv in fit.levels if lv.force_length is not None]
+    if not levels or not activations:
+        return fit.force_length
+    target = float(np.median(activations))
+    return min(levels, key=lambda lv: abs(lv.activation - target)).force_length
+
+
+def force_quantity(points) -> str:
+    """``"active"`` when every active isometric point had its passive force subtracted, else ``"total"``."""
+    holds = [p for p in points if p.protocol == "isometric" and p.role == "active"]
+    return "active" if holds and all(p.passive_force_n is not None for p in holds) else "total"
+
+
+def _velocity_scale(fit, v_lo):
+    """``(VLo, method)``: the target when given, else the maximal-level Hill V0 (None when not fitted)."""
+    if v_lo is not None:
+        return float(v_lo), "given target"
+    fv = fit.force_velocity
+    v0 = None if fv is None else fv.refined.v0_m_s
+    return (float(v0), "fitted Hill V0") if v0 is not None and np.isfinite(v0) and v0 > 0 else (None, "fitted Hill V0")
+
+
+def force_velocity_samples(points, fit, v_lo: float | None = None, source: str | None = None
+                           ) -> ForceVelocitySamples | None:
     """The measured concentric force-velocity samples of the isotonic points (rules in the module doc).
 
     Parameters
     ----------
     points : sequence of BenchPoint
-        Extracted points; only active isotonic points with a velocity above 0 and a recorded hold
-        force (``diagnostics["isometric_force_n"]``) are used, at the highest activation present.
+        Extracted points; active isotonic points with a velocity above 0 at the highest activation
+        present are used.
+    fit : FitReport
+        The fit of the same points: the force-length fit of the releases' level gives FL(L), the
+        maximal-level Hill fit V0.
     v_lo : float, optional
-        VLo [m/s] stated by the experimenter.
+        A target VLo [m/s], replacing the fitted V0.
     source : str, optional
         Named on the sampled curve.
 
     Returns
     -------
     ForceVelocitySamples or None
-        None when there are no such points.
+        None when there are no releases.
     """
-    releases = [p for p in points if p.protocol == "isotonic" and p.role == "active" and p.velocity_m_s > 0
-                and (p.diagnostics or {}).get("isometric_force_n") is not None]
-    if releases and all(p.activation is not None for p in releases):
-        top = max(p.activation for p in releases)
-        releases = [p for p in releases if p.activation >= 0.99 * top]
+    from actuator_design.work.fitting.normalization import RULE, fl_at_length
+
+    releases = _releases(points)
     if not releases:
         return None
-    releases.sort(key=lambda p: p.velocity_m_s)
-    velocity = np.array([p.velocity_m_s for p in releases])
-    force = np.array([p.force_n for p in releases])
-    f0 = float(np.mean([p.diagnostics["isometric_force_n"] for p in releases]))
+    fl = _level_fit(fit, releases)
+    vlo, method = _velocity_scale(fit, v_lo)
     lengths = [p.length_m * 1e3 for p in releases]
-    notes = [f"force-velocity samples: {len(releases)} releases, taken at {min(lengths):.1f}–"
-             f"{max(lengths):.1f} mm, F0 = {f0:.4g} N (force held before the releases)"]
-    if v_lo is not None:
-        vlo, method = float(v_lo), "given"
-    else:
-        method = "extrapolated to F = 0 from the two fastest releases"
-        vlo = unloaded_velocity(velocity, force)
-        fastest = float(force[-1] / f0)
-        if vlo is None or fastest > MAX_FASTEST_FORCE:
-            why = ("force does not fall between the two fastest releases" if vlo is None else
-                   f"the fastest release kept {fastest:.2f} F0 (> {MAX_FASTEST_FORCE:g})")
-            notes.append(f"force-velocity samples not built: VLo cannot be extrapolated ({why}); "
-                         "add releases against lighter loads or state VLo")
-            return ForceVelocitySamples(None, f0, None, method, tuple(notes))
-    notes.append(f"force-velocity samples: VLo = {vlo * 1e3:.4g} mm/s ({method}); the band and sanity "
-                 "criteria judge these measured samples")
+    notes = [f"force-velocity samples: {len(releases)} releases taken at {min(lengths):.1f}–{max(lengths):.1f} mm"]
+    if fl is None or vlo is None:
+        why = ("no force-length fit at the releases' level, so FL at their lengths is unknown" if fl is None
+               else "Hill's law was not fitted, so V0 is unknown; state a target VLo")
+        notes.append(f"force-velocity samples not built: {why}")
+        return ForceVelocitySamples(None, None if fl is None else fl.f0_n, vlo, method, tuple(releases), tuple(notes))
+    length = np.array([p.length_m for p in releases])
+    fl_n = fl_at_length(fl, length)
+    annotated = tuple(replace(p, diagnostics={**(p.diagnostics or {}), "fl_at_length_n": _num(q),
+                                              "force_over_fl": _num(p.force_n / q)})
+                      for p, q in zip(releases, fl_n))
+    kept = np.isfinite(fl_n)
+    if not kept.all():
+        notes.append(f"force-velocity samples: {int((~kept).sum())} releases left out: the force-length fit "
+                     "does not rest on data at their length")
+    quantity = force_quantity(points)
+    notes.append(f"force-velocity samples: {RULE}; F0 = FLo = {fl.f0_n:.4g} N ({quantity} force), "
+                 f"FL(L) = {np.nanmin(fl_n[kept], initial=np.inf) / fl.f0_n:.3g}–"
+                 f"{np.nanmax(fl_n[kept], initial=-np.inf) / fl.f0_n:.3g} FLo; VLo = {vlo * 1e3:.4g} mm/s "
+                 f"({method}); the band and sanity criteria judge these measured samples")
+    velocity = np.array([p.velocity_m_s for p in releases])[kept]
     x = np.concatenate([[0.0], velocity / vlo])
-    f = np.concatenate([[1.0], force / f0])
+    f = np.concatenate([[1.0], np.array([p.force_n for p in releases])[kept] / fl_n[kept]])
     keep = np.concatenate([[True], np.diff(x) > 0])
     curve = SampledCurve(FORCE_VELOCITY, x[keep], f[keep], source=source,
-                         scales={"f0_n": f0, "v0_mm_s": vlo * 1e3})
-    return ForceVelocitySamples(curve, f0, vlo, method, tuple(notes))
+                         scales={"f0_n": fl.f0_n, "v0_mm_s": vlo * 1e3})
+    return ForceVelocitySamples(curve, fl.f0_n, vlo, method, annotated, tuple(notes))
 
 
-__all__ = ["ForceVelocitySamples", "force_velocity_samples", "unloaded_velocity", "MAX_FASTEST_FORCE"]
+def _num(value) -> float | None:
+    value = float(value)
+    return value if np.isfinite(value) else None
+
+
+__all__ = ["ForceVelocitySamples", "force_quantity", "force_velocity_samples"]

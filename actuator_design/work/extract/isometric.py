@@ -1,12 +1,11 @@
-"""Isometric trials: plateau force over a detected steady window, with passive-force subtraction.
+"""Isometric trials: plateau force over a detected steady window (passive force: :mod:`.passive`).
 
 The steady window is the final run of the active segment over which the smoothed force stays within a
 tolerance band of its final level, ``tol = max(4 sigma, 0.5 % |F|)`` with ``sigma`` the robust
 sensor-noise estimate. It must last at least ``min_window_s`` and its drift (the change of the
 least-squares line over the window) must stay inside the band; otherwise the trial never reached a
-steady state and no point is made. Passive force comes from unactivated holds at the same length
-(interpolated linearly between the nearest passive lengths inside their range) or, for stimulated
-trials, from the unstimulated baseline before the stimulus.
+steady state and no point is made. Holds whose activation is at most a small fraction of the
+largest are passive (:func:`assign_roles`).
 """
 
 from __future__ import annotations
@@ -23,8 +22,6 @@ from actuator_design.work.extract.signals import drift, noise_level, smooth
 MIN_WINDOW_S = 0.2
 #: A hold counts as isometric when its length moves less than this fraction of the length.
 ISOMETRIC_LENGTH_FRACTION = 0.005
-#: Two isometric points share a length within max(this, 0.2 % of the length) [m].
-SAME_LENGTH_M = 2.5e-4
 
 
 def plateau_tolerance(level: float, sigma: float) -> float:
@@ -158,43 +155,3 @@ def assign_roles(points: list[BenchPoint], passive_fraction: float) -> list[Benc
     top = max(levels)
     return [replace(p, role="passive") if p.activation is not None and p.activation <= passive_fraction * top
             else p for p in points]
-
-
-def _passive_at(length: float, passive: list[BenchPoint]) -> tuple[float, str] | None:
-    if not passive:
-        return None
-    lengths = np.array([p.length_m for p in passive])
-    forces = np.array([p.total_force_n for p in passive])
-    k = int(np.argmin(np.abs(lengths - length)))
-    if abs(lengths[k] - length) <= max(SAME_LENGTH_M, 0.002 * abs(length)):
-        return float(forces[k]), f"passive trial {passive[k].trial}"
-    order = np.argsort(lengths)
-    if lengths[order[0]] <= length <= lengths[order[-1]]:
-        return float(np.interp(length, lengths[order], forces[order])), "passive trials, interpolated in length"
-    return None
-
-
-def subtract_passive(points: list[BenchPoint]) -> list[BenchPoint]:
-    """Active isometric force = total - passive (passive holds first, else the pre-stimulus baseline).
-
-    Points with no passive information keep their total force, with ``passive_force_n`` None and a
-    diagnostics note; nothing is extrapolated.
-    """
-    passive = [p for p in points if p.role == "passive"]
-    out = []
-    for p in points:
-        if p.role != "active":
-            out.append(p)
-            continue
-        found = _passive_at(p.length_m, passive)
-        if found is None and "baseline_force_n" in p.diagnostics:
-            found = (p.diagnostics["baseline_force_n"], "unstimulated baseline before the stimulus")
-        diagnostics = dict(p.diagnostics)
-        if found is None:
-            diagnostics["passive_subtraction"] = "none: no unactivated data at this length"
-            out.append(replace(p, diagnostics=diagnostics))
-            continue
-        value, origin = found
-        diagnostics["passive_subtraction"] = origin
-        out.append(replace(p, force_n=p.total_force_n - value, passive_force_n=value, diagnostics=diagnostics))
-    return out

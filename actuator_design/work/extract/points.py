@@ -29,7 +29,7 @@ import numpy as np
 
 from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, SkippedTrial
 from actuator_design.errors import UsageError, ValidationError
-from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, stimulated
+from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, stimulated
 from actuator_design.work.extract.protocol import metadata_protocol
 from actuator_design.work.extract.signals import derivative, smooth
 from actuator_design.work.extract.trials import find_trials
@@ -54,6 +54,8 @@ class ExtractSettings:
         Length [m] at which ramps are evaluated (None: each ramp's mid-length).
     strict : bool
         Refuse (ValidationError) a point that would carry a warning, instead of keeping it.
+    subtract_passive : bool
+        Subtract the passive force at each point's length (:mod:`.passive`); False keeps total force.
     """
 
     min_plateau_s: float = isometric.MIN_WINDOW_S
@@ -61,6 +63,7 @@ class ExtractSettings:
     passive_fraction: float = 0.05
     at_length_m: float | None = None
     strict: bool = False
+    subtract_passive: bool = True
 
 
 def _rate(table, time: np.ndarray, source) -> float:
@@ -221,7 +224,8 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
     iso, others, skipped = _extract_trials(table, trials, auto_trials, protocol, fallback, settings, source)
     if not iso and not others and skipped:
         raise ValidationError(skipped[0].reason, source=source)
-    iso = isometric.subtract_passive(isometric.assign_roles(iso, settings.passive_fraction))
+    iso = passive.subtract_passive(isometric.assign_roles(iso, settings.passive_fraction),
+                                   settings.subtract_passive)
     index = {t.trial: k for k, t in enumerate(trials)}
     return Extraction(tuple(sorted(iso + others, key=lambda p: index[p.trial])), tuple(skipped))
 

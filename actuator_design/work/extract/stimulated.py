@@ -12,7 +12,7 @@ A stimulated trial has a pre-stimulus part (the unstimulated *baseline*) and a r
   stimulus onset to the end of the trial (a twitch peaks after its pulse), with its time.
 
 Total force is that value; active force is total minus the baseline (the median force before the
-stimulus), subtracted later with the other passive forces (:func:`.isometric.subtract_passive`).
+stimulus), subtracted later with the other passive forces (:func:`.passive.subtract_passive`).
 The length channel of a DMC rig is the motor's lever position: its servo wobble during the
 contraction (tenths of a millimetre on a lever near 0.6 mm) is recorded, not taken as a motion.
 """
@@ -65,7 +65,7 @@ def extract_stimulated(data: dict, trial, rate_hz: float, *, source: str, activa
     Returns
     -------
     BenchPoint
-        ``force_n`` and ``total_force_n`` are the total force until :func:`.isometric.subtract_passive`;
+        ``force_n`` and ``total_force_n`` are the total force until :func:`.passive.subtract_passive`;
         ``diagnostics`` holds ``peak_force_n``, ``peak_time_s``, ``baseline_force_n`` (when there is a
         pre-stimulus part), ``force_measure`` (``"plateau mean"`` or ``"peak"``) and ``stimulus``.
     """

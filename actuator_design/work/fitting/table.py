@@ -9,6 +9,11 @@ Rules
   eccentric asymptote. When Lo is known (``lo`` given, or fitted by the force-length fit of the
   same level) and the table has a ``length`` column, isometric rows farther than 2 % from Lo are
   left out of the force-velocity fit: they belong to the force-length curve, not to F0.
+* **Normalization of force-velocity rows** (:mod:`.normalization`): each row's force is divided by
+  FL at its own length from the force-length fit of the same level and fitted as ``F FLo / FL(L)``
+  (eq 2 uses FL, the isometric force at the instantaneous length); rows where that fit does not
+  rest on data are left out, and without a force-length fit at the level the rows are fitted as
+  measured. Both are stated in the notes.
 * ``law="both"`` fits every law the table has rows for and says which was skipped; asking for one
   law whose rows are missing is an error.
 * **Activation levels.** With an ``activation`` column each level is fitted separately. Levels are
@@ -47,6 +52,7 @@ from actuator_design.errors import ActuatorDesignError, ValidationError
 from actuator_design.formatting import activation_text
 from actuator_design.work.fitting.force_length_fit import solve_force_length
 from actuator_design.work.fitting.force_velocity_fit import fit_force_velocity
+from actuator_design.work.fitting.normalization import fl_at_length
 from actuator_design.work.fitting.sufficient_stats import reduce_force_length
 
 LAWS = ("force-length", "force-velocity", "both")
@@ -286,23 +292,35 @@ def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activati
             notes.append(f"{prefix}force-velocity not fitted: no velocity rows")
         else:
             V, F = _fv_rows(acc, samples, lo if lo is not None else (fl.lo_m if fl is not None else None),
-                            notes, prefix)
+                            fl, notes, prefix)
             fv = _attempt("force_velocity", lambda: fit_force_velocity(
                 V, F, f0=f0, v_lo=v_lo, bounds=bounds, activation=activation, source=source),
                 strict, notes, label, maximal)
     return fl, fv
 
 
-def _fv_rows(acc, samples, lo_known, notes, prefix):
-    """Velocity and force rows for Hill's law: isometric rows farther than 2 % from Lo left out."""
+def _fv_rows(acc, samples, lo_known, fl, notes, prefix):
+    """Velocity and force rows for Hill's law: isometric rows farther than 2 % from Lo left out, and
+    every force normalized by FL at its own length (:mod:`.normalization`), expressed at Lo."""
     V, F, L = samples
     if lo_known is not None and np.isfinite(L).all():
         far_isometric = (np.abs(V) <= acc.isometric_velocity) & (np.abs(L / lo_known - 1) > FV_LENGTH_WINDOW)
         if far_isometric.any():
             notes.append(f"{prefix}{int(far_isometric.sum())} isometric rows farther than 2% from Lo "
                          "were left out of the force-velocity fit")
-            V, F = V[~far_isometric], F[~far_isometric]
-    return V, F
+            V, F, L = V[~far_isometric], F[~far_isometric], L[~far_isometric]
+    if fl is None or not np.isfinite(L).all():
+        why = "no force-length fit at this level" if fl is None else "the rows have no length"
+        notes.append(f"{prefix}force-velocity rows not normalized by FL at their length ({why}): "
+                     "F0 is fitted from the rows")
+        return V, F
+    fl_n = fl_at_length(fl, L)
+    outside = ~np.isfinite(fl_n)
+    if outside.any():
+        notes.append(f"{prefix}{int(outside.sum())} force-velocity rows left out of the fit: their length lies "
+                     "where the force-length fit does not rest on data, so FL there is unknown")
+    keep = ~outside
+    return V[keep], F[keep] * fl.f0_n / fl_n[keep]
 
 
 def _attempt(part, solve, strict, notes, label, maximal):

@@ -1,0 +1,118 @@
+"""Passive force: what an actuator holds without activation at a length, and its subtraction.
+
+The active force of a point is its total force minus the passive force at the same length
+(Klute et al. 2002 fit eq 1 to active isometric force). The passive force comes, in this order, from
+
+1. unactivated isometric holds (0 kPa, ``role == "passive"``) at the same length, or interpolated
+   linearly between the nearest passive lengths inside their range (never extrapolated);
+2. for a stimulated trial (twitch, tetanus), the unstimulated baseline before the stimulus
+   (``diagnostics["baseline_force_n"]``).
+
+Isometric holds are passive-subtracted recording by recording (:func:`subtract_passive`); isotonic
+releases, often recorded in another file than the holds, are passive-subtracted against the holds
+of the whole run (:func:`subtract_passive_releases`), so the force-velocity points are the same
+quantity as the force-length points. Every point says in ``diagnostics["passive_subtraction"]``
+what was done; with ``subtract=False`` total force is kept and the reason stated.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from actuator_design.domain.points import BenchPoint
+
+#: Two isometric points share a length within max(this, 0.2 % of the length) [m].
+SAME_LENGTH_M = 2.5e-4
+#: The note a point carries when subtraction was switched off.
+NOT_REQUESTED = "none: switched off (subtract_passive=False), total force kept"
+
+
+def passive_at(length: float, passive: list[BenchPoint]) -> tuple[float, str] | None:
+    """Passive force [N] at ``length`` [m] from unactivated holds, and where it came from.
+
+    Returns
+    -------
+    tuple or None
+        ``(force, origin)``: the hold at the same length, else the holds interpolated in length inside
+        their range; None outside it or without holds.
+    """
+    if not passive:
+        return None
+    lengths = np.array([p.length_m for p in passive])
+    forces = np.array([p.total_force_n for p in passive])
+    k = int(np.argmin(np.abs(lengths - length)))
+    if abs(lengths[k] - length) <= max(SAME_LENGTH_M, 0.002 * abs(length)):
+        return float(forces[k]), f"passive trial {passive[k].trial}"
+    order = np.argsort(lengths)
+    if lengths[order[0]] <= length <= lengths[order[-1]]:
+        return float(np.interp(length, lengths[order], forces[order])), "passive trials, interpolated in length"
+    return None
+
+
+def _noted(point: BenchPoint, text: str) -> BenchPoint:
+    return replace(point, diagnostics={**(point.diagnostics or {}), "passive_subtraction": text})
+
+
+def subtract_passive(points: list[BenchPoint], subtract: bool = True) -> list[BenchPoint]:
+    """Active isometric force = total - passive (passive holds first, else the pre-stimulus baseline).
+
+    Points with no passive information keep their total force, with ``passive_force_n`` None and a
+    diagnostics note; nothing is extrapolated. ``subtract=False`` keeps every total force (noted).
+    """
+    passive = [p for p in points if p.role == "passive"]
+    out = []
+    for p in points:
+        if p.role != "active":
+            out.append(p)
+            continue
+        if not subtract:
+            out.append(_noted(p, NOT_REQUESTED))
+            continue
+        found = passive_at(p.length_m, passive)
+        if found is None and "baseline_force_n" in p.diagnostics:
+            found = (p.diagnostics["baseline_force_n"], "unstimulated baseline before the stimulus")
+        if found is None:
+            out.append(_noted(p, "none: no unactivated data at this length"))
+            continue
+        value, origin = found
+        out.append(replace(_noted(p, origin), force_n=p.total_force_n - value, passive_force_n=value))
+    return out
+
+
+def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]:
+    """Isotonic releases of a run with the passive force at each release's length subtracted.
+
+    Parameters
+    ----------
+    points : sequence of BenchPoint
+        All points of the run (every file): the passive holds among them give the passive force.
+    subtract : bool
+        False keeps total force (noted on each release).
+
+    Returns
+    -------
+    list of BenchPoint
+        The points in order; each active isotonic point has ``total_force_n`` (the measured force),
+        ``passive_force_n`` (None when no hold covers its length) and ``passive_subtraction`` set.
+    """
+    passive = [p for p in points if p.role == "passive" and p.protocol == "isometric"]
+    out = []
+    for p in points:
+        if p.protocol != "isotonic" or p.role != "active":
+            out.append(p)
+            continue
+        total = p.total_force_n if p.total_force_n is not None else p.force_n
+        p = replace(p, total_force_n=total)
+        found = passive_at(p.length_m, passive) if subtract else None
+        if found is None:
+            text = NOT_REQUESTED if not subtract else "none: no unactivated hold covers this length"
+            out.append(_noted(p, text))
+            continue
+        value, origin = found
+        out.append(replace(_noted(p, origin), force_n=total - value, passive_force_n=value))
+    return out
+
+
+__all__ = ["NOT_REQUESTED", "SAME_LENGTH_M", "passive_at", "subtract_passive", "subtract_passive_releases"]
