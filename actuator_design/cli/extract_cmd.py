@@ -18,6 +18,7 @@ def command(
     protocol: str = o.ProtocolOption,
     window: Optional[List[str]] = o.WindowOption,
     at_length: Optional[float] = o.AtLengthOption,
+    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
     reader: Optional[str] = o.ReaderOption,
     old_format: Optional[str] = o.OldReaderOption,
     map_items: Optional[List[str]] = o.MapOption,
@@ -52,7 +53,7 @@ def command(
 
     paths, items = split_paths_and_map(rigfiles, map_items)
     options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
-                              extract=replace(o.extract_options(protocol, window, at_length), strict=strict))
+                              extract=replace(o.extract_options(protocol, window, at_length, no_passive_subtraction), strict=strict))
     sidecar = None if output is None else output.with_name(f"{output.stem}.diagnostics{output.suffix or '.csv'}")
     if output is not None:
         check_output_path(output, inputs=paths, force=force)

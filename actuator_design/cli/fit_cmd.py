@@ -24,9 +24,11 @@ def command(
     v_lo: Optional[float] = o.VLoOption,
     bounds: str = o.BoundsOption,
     isometric_below: float = o.IsometricBelowOption,
+    fit_range: Optional[str] = o.RangeOption,
     protocol: str = o.ProtocolOption,
     window: Optional[List[str]] = o.WindowOption,
     at_length: Optional[float] = o.AtLengthOption,
+    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
     reader: Optional[str] = o.ReaderOption,
     old_format: Optional[str] = o.OldReaderOption,
     map_items: Optional[List[str]] = o.MapOption,
@@ -63,8 +65,8 @@ def command(
 
     paths, items = split_paths_and_map(data, map_items)
     options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length),
-                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below))
+                              extract=o.extract_options(protocol, window, at_length, no_passive_subtraction),
+                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below, fit_range))
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
 

@@ -25,8 +25,8 @@ from actuator_design.cli.rig_options import MapOption, ProfileOption, SheetOptio
 
 #: Flags of each group, for the consistency test and the README.
 RIG_OPTIONS = ("--reader", "--map", "--profile", "--sheet")
-EXTRACT_OPTIONS = ("--protocol", "--window", "--at-length")
-FIT_OPTIONS = ("--law", "--lo", "--f0", "--v-lo", "--bounds", "--isometric-below")
+EXTRACT_OPTIONS = ("--protocol", "--window", "--at-length", "--no-passive-subtraction")
+FIT_OPTIONS = ("--law", "--lo", "--f0", "--v-lo", "--bounds", "--isometric-below", "--range")
 ENVELOPE_OPTIONS = ("--envelope", "--rows", "--literature")
 COMPARE_OPTIONS = ("--precision", "--tolerance", "--min-coverage", "--peak-margin", "--eccentric-range")
 
@@ -44,6 +44,10 @@ WindowOption = typer.Option(None, "--window", metavar="T0:T1",
                             help="Explicit window [s]; overrides trial and window detection (repeat for several).")
 AtLengthOption = typer.Option(None, "--at-length", metavar="MM",
                               help="Length [mm] at which isovelocity ramps are evaluated (default: mid-ramp).")
+NoPassiveSubtractionOption = typer.Option(
+    False, "--no-passive-subtraction",
+    help="Keep total force: do not subtract the passive force measured without activation at the same length "
+         "(0 kPa holds, pre-stimulus baseline) from holds and releases.")
 
 # -- fitting ---------------------------------------------------------------------------------------------
 LawOption = typer.Option("both", "--law", metavar="LAW",
@@ -59,6 +63,9 @@ BoundsOption = typer.Option("none", "--bounds", metavar="ENVELOPE",
                                  "erratum applied), applied at the maximal activation.")
 IsometricBelowOption = typer.Option(0.1, "--isometric-below", metavar="MM_S",
                                     help="Rows with |velocity| up to this [mm/s] are isometric.")
+RangeOption = typer.Option(None, "--range", metavar="L0:L1",
+                           help="Fit force-length only on lengths within L0-L1 [L/Lo], e.g. 0.7:1.2 (the envelope's "
+                                "operating range); Lo is iterated when not given.")
 
 # -- envelope and comparison -------------------------------------------------------------------------
 EnvelopeOption = typer.Option(None, "--envelope", metavar="NAME",
@@ -123,7 +130,8 @@ def _positive_mm(flag: str, value: Optional[float], scale: float = 1e-3) -> Opti
     return value * scale
 
 
-def extract_options(protocol: str, window: Optional[List[str]], at_length: Optional[float]):
+def extract_options(protocol: str, window: Optional[List[str]], at_length: Optional[float],
+                    no_passive_subtraction: bool = False):
     """:class:`~actuator_design.work.options.ExtractOptions` from the extraction flags."""
     from actuator_design.errors import UsageError
     from actuator_design.work.options import PROTOCOLS, ExtractOptions
@@ -131,11 +139,12 @@ def extract_options(protocol: str, window: Optional[List[str]], at_length: Optio
     if protocol not in PROTOCOLS:
         raise UsageError(f"--protocol must be one of {', '.join(PROTOCOLS)}, not {protocol!r}")
     return ExtractOptions(protocol=protocol, window=tuple(window) if window else None,
-                          at_length_m=_positive_mm("--at-length", at_length))
+                          at_length_m=_positive_mm("--at-length", at_length),
+                          subtract_passive=not no_passive_subtraction)
 
 
 def fit_options(law: str, lo: Optional[float], f0: Optional[float], v_lo: Optional[float], bounds: str,
-                isometric_below: float):
+                isometric_below: float, fit_range: Optional[str] = None):
     """:class:`~actuator_design.work.options.FitOptions` from the fit flags (mm, N, mm/s)."""
     from actuator_design.errors import UsageError
     from actuator_design.work.options import LAWS, FitOptions
@@ -146,7 +155,22 @@ def fit_options(law: str, lo: Optional[float], f0: Optional[float], v_lo: Option
         raise UsageError(f"--isometric-below must be a finite number >= 0 mm/s, not {isometric_below:g}")
     return FitOptions(law=law, lo_m=_positive_mm("--lo", lo), f0_n=_positive_mm("--f0", f0, 1.0),
                       v_lo_m_s=_positive_mm("--v-lo", v_lo), bounds=bounds,
-                      isometric_velocity_m_s=isometric_below * 1e-3)
+                      isometric_velocity_m_s=isometric_below * 1e-3, length_range=_range("--range", fit_range))
+
+
+def _range(flag: str, text: Optional[str]) -> Optional[Tuple[float, float]]:
+    """``"L0:L1"`` as ``(L0, L1)`` with ``0 < L0 < L1``, finite; a usage error names ``flag``."""
+    from actuator_design.errors import UsageError
+
+    if text is None:
+        return None
+    try:
+        low, high = (float(part) for part in text.split(":"))
+    except ValueError:
+        raise UsageError(f"{flag} must be L0:L1 in L/Lo, like 0.7:1.2, not {text!r}") from None
+    if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
+        raise UsageError(f"{flag} must be L0:L1 with 0 < L0 < L1 (L/Lo), not {text!r}")
+    return low, high
 
 
 def envelope_options(envelope: Optional[str], rows: Optional[List[str]], literature: Optional[List[Path]]):

@@ -104,9 +104,11 @@ def command(
     v_lo: Optional[float] = o.VLoOption,
     bounds: str = o.BoundsOption,
     isometric_below: float = o.IsometricBelowOption,
+    fit_range: Optional[str] = o.RangeOption,
     protocol: str = o.ProtocolOption,
     window: Optional[List[str]] = o.WindowOption,
     at_length: Optional[float] = o.AtLengthOption,
+    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
     reader: Optional[str] = o.ReaderOption,
     map_items: Optional[List[str]] = o.MapOption,
     profile: Optional[Path] = o.ProfileOption,
@@ -131,8 +133,8 @@ def command(
 
     paths, items = split_paths_and_map(inputs, map_items)
     options = PipelineOptions(rig=o.rig_options(reader, items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length),
-                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below),
+                              extract=o.extract_options(protocol, window, at_length, no_passive_subtraction),
+                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below, fit_range),
                               envelope=o.envelope_options(envelope, rows, literature),
                               compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
                                                          eccentric_range),

@@ -35,6 +35,10 @@ def printed_decimals(text: str) -> int:
     return len(text.split(".", 1)[1]) if "." in text else 0
 
 
+#: The operating range of lengths eq (3) is stated for [L/Lo] (Klute et al. 2002).
+OPERATING_LENGTH_RANGE = (0.7, 1.2)
+
+
 @dataclass(frozen=True, repr=False)
 class Envelope(Reporting):
     """An admissible envelope for artificial-muscle behaviour.
@@ -75,7 +79,7 @@ class Envelope(Reporting):
     title: str
     bounds: Mapping[str, tuple[float, float]]
     printed_bounds: Mapping[str, tuple[str, str]]
-    length_range: tuple[float, float] = (0.7, 1.2)
+    length_range: tuple[float, float] = OPERATING_LENGTH_RANGE
     velocity_abs_max: float = 1.0
     eccentric_asymptote: float = 1.3
     eccentric_range: tuple[float, float] = (1.2, 1.8)

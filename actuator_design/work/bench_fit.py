@@ -298,7 +298,7 @@ def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
     return fit_table(chunks, law=fit.law, lo=fit.lo_m, f0=fit.f0_n, v_lo=fit.v_lo_m_s, bounds=fit.bounds,
                      isometric_velocity=fit.isometric_velocity_m_s, source=source,
                      levels=nominal_levels(profile) if profile is not None else None,
-                     force_velocity_failure="note" if fit.law == "both" else "raise")
+                     force_velocity_failure="note" if fit.law == "both" else "raise", length_range=fit.length_range)
 
 
 def _with_samples(report: FitReport, points, options: PipelineOptions, source: str) -> FitReport:

@@ -9,7 +9,8 @@ Stages and their options:
 
 - load: :class:`RigOptions` (reader, channel mapping, rig profile, worksheet);
 - extract: :class:`ExtractOptions` (protocol, explicit windows, passive subtraction);
-- fit: :class:`FitOptions` (laws, Lo, FLo, VLo, bounds, the isometric velocity threshold);
+- fit: :class:`FitOptions` (laws, Lo, FLo, VLo, bounds, the isometric velocity threshold, the
+  force-length fit range);
 - score: :class:`EnvelopeOptions` (which envelope) and
   :class:`~actuator_design.work.compare.settings.CompareSettings` (how strictly);
 - assess: :class:`PipelineOptions`, all of the above plus names for the report.
@@ -121,6 +122,9 @@ class FitOptions:
         None (unconstrained: the data speak) or an envelope name whose eq (3) bounds constrain the fit.
     isometric_velocity_m_s : float
         Rows with ``|velocity|`` up to this are isometric [m/s].
+    length_range : (float, float) or None
+        Fit force-length only on lengths within this range [L/Lo] (e.g. ``(0.7, 1.2)``, the envelope's
+        operating range); Lo is iterated when not given. None: every isometric row.
     """
 
     law: str = "both"
@@ -129,8 +133,14 @@ class FitOptions:
     v_lo_m_s: float | None = None
     bounds: str | None = None
     isometric_velocity_m_s: float = DEFAULT_ISOMETRIC_VELOCITY
+    length_range: tuple | None = None
 
     def __post_init__(self):
+        if self.length_range is not None:
+            low, high = (float(v) for v in self.length_range)
+            if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
+                raise UsageError(f"length_range must be (low, high) with 0 < low < high in L/Lo, not {self.length_range}")
+            object.__setattr__(self, "length_range", (low, high))
         if self.law not in LAWS:
             raise UsageError(f"law must be one of {', '.join(LAWS)}, not {self.law!r}")
         for name in ("lo_m", "f0_n", "v_lo_m_s"):

@@ -28,6 +28,9 @@ Rules
   and take VLo = V0. Each part of each level is fitted on its own: a failed part at a lower level
   becomes a note and never discards the other part; at the maximal level it raises (a failed Hill
   fit may instead become a note, ``force_velocity_failure="note"``).
+* **Fit range** (:mod:`.fit_range`): a note warns when most force-length samples of a level lie
+  outside the operating range of eq (3) (0.7-1.2 L/Lo) at its fitted Lo; ``length_range`` fits only
+  the rows within a range, iterating Lo when it is not given.
 * The ``trial`` and ``time`` columns are not used by the fits. Duplicated rows count as separate
   samples.
 
@@ -52,6 +55,7 @@ from actuator_design.errors import ActuatorDesignError, ValidationError
 from actuator_design.formatting import activation_text
 from actuator_design.work.fitting.force_length_fit import solve_force_length
 from actuator_design.work.fitting.force_velocity_fit import fit_force_velocity
+from actuator_design.work.fitting.fit_range import LengthHistogram, fit_in_range, outside_note
 from actuator_design.work.fitting.normalization import fl_at_length
 from actuator_design.work.fitting.sufficient_stats import reduce_force_length
 
@@ -110,10 +114,12 @@ def level_summary(values, *, nominal=None) -> list[tuple[float, int]]:
 class _Accumulator:
     """Per exact activation value: force-length statistics and force-velocity samples."""
 
-    def __init__(self, isometric_velocity, source):
+    def __init__(self, isometric_velocity, source, keep_rows=False):
         self.isometric_velocity = isometric_velocity
         self.source = source
         self.fl_stats = {}
+        self.lengths = LengthHistogram()
+        self.fl_rows = defaultdict(lambda: ([], [])) if keep_rows else None
         self.fv = defaultdict(lambda: ([], [], []))
         self.reference = None
         self.columns = set()
@@ -144,6 +150,10 @@ class _Accumulator:
                 self.reference = self.reference or stats
                 key = float(value)
                 self.fl_stats[key] = stats if key not in self.fl_stats else self.fl_stats[key].merge(stats)
+                self.lengths.add(key, _select(length, fl_rows))
+                if self.fl_rows is not None:
+                    self.fl_rows[key][0].append(_select(length, fl_rows))
+                    self.fl_rows[key][1].append(_select(force, fl_rows))
             if velocity is not None and (rows is None or rows.any()):
                 v_list, f_list, l_list = self.fv[float(value)]
                 v_list.append(_select(velocity, rows))
@@ -185,7 +195,7 @@ def _fv_samples(acc, members):
 
 def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=None,
               isometric_velocity: float = DEFAULT_ISOMETRIC_VELOCITY, source=None, levels=None,
-              force_velocity_failure: str = "raise") -> FitReport:
+              force_velocity_failure: str = "raise", length_range=None) -> FitReport:
     """Fit eq (1) and/or eq (2) to a tidy bench table, per activation level (rules in the module doc).
 
     Parameters
@@ -213,6 +223,10 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
         What a failed Hill fit at the maximal level does: raise, or (with ``law="both"``) become a
         note, the force-length part kept. At lower levels a failed part is always a note, and never
         discards the other part of its level.
+    length_range : (float, float), optional
+        Fit force-length only on the rows within this range [L/Lo], Lo iterated when not given
+        (:func:`~.fit_range.fit_in_range`; the isometric rows are then held in memory). Without it, a
+        note warns when most samples lie outside the operating range of eq (3).
 
     Returns
     -------
@@ -225,7 +239,7 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
     if law not in LAWS:
         raise ValidationError(f"unknown law {law!r}; use one of {', '.join(LAWS)}")
     chunks = [table] if hasattr(table, "columns") else table     # one table, or chunks of one
-    acc = _Accumulator(isometric_velocity, source)
+    acc = _Accumulator(isometric_velocity, source, keep_rows=length_range is not None)
     for frame in chunks:
         acc.add(frame)
     if acc.rows == 0:
@@ -261,7 +275,7 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
         fl, fv = _fit_level(acc, members.tolist() if has_activation else [math.nan], want_fl, want_fv,
                             lo=lo, f0=f0 if maximal else None, v_lo=v_lo if maximal else None,
                             bounds=bounds if maximal else None, activation=activation, source=source,
-                            notes=notes, label=label, strict=strict, maximal=maximal)
+                            notes=notes, label=label, strict=strict, maximal=maximal, length_range=length_range)
         levels.append(LevelFit(activation if activation is not None else math.nan, fl, fv))
     top = levels[-1]
     if has_activation:
@@ -272,7 +286,7 @@ def fit_table(table, *, law: str = "both", lo=None, f0=None, v_lo=None, bounds=N
 
 
 def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activation, source, notes, label,
-               strict, maximal):
+               strict, maximal, length_range=None):
     """Fit the laws at one level, each part on its own: a part that fails raises when ``strict[part]``,
     else becomes a note, and never discards the other part."""
     prefix = f"{label}: " if label else ""
@@ -283,9 +297,16 @@ def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activati
         if stats is None:
             notes.append(f"{prefix}force-length not fitted: no isometric rows")
         else:
-            fl = _attempt("force_length", lambda: solve_force_length(
-                stats, lo=lo, f0=f0, bounds=bounds, activation=activation, source=source),
-                strict, notes, label, maximal)
+            def solve(s, lo_m):
+                return solve_force_length(s, lo=lo_m, f0=f0, bounds=bounds, activation=activation, source=source)
+
+            if length_range is None:
+                fl = _attempt("force_length", lambda: solve(stats, lo), strict, notes, label, maximal)
+                warning = None if fl is None else outside_note(acc.lengths.share_outside(key_members, fl.lo_m), prefix)
+                notes.extend([warning] if warning else [])
+            else:
+                fl = _attempt("force_length", lambda: _fit_range(acc, key_members, length_range, solve, lo, source,
+                                                                 notes, prefix), strict, notes, label, maximal)
     if want_fv:
         samples = _fv_samples(acc, key_members)
         if samples is None:
@@ -297,6 +318,16 @@ def _fit_level(acc, members, want_fl, want_fv, *, lo, f0, v_lo, bounds, activati
                 V, F, f0=f0, v_lo=v_lo, bounds=bounds, activation=activation, source=source),
                 strict, notes, label, maximal)
     return fl, fv
+
+
+def _fit_range(acc, members, length_range, solve, lo, source, notes, prefix):
+    """The force-length fit on the level's rows within ``length_range`` [L/Lo], its note added."""
+    rows = [acc.fl_rows[m] for m in members if m in acc.fl_rows]
+    length = np.concatenate([a for part in rows for a in part[0]])
+    force = np.concatenate([a for part in rows for a in part[1]])
+    fit, note = fit_in_range(length, force, length_range, solve, lo=lo, source=source)
+    notes.append(prefix + note)
+    return fit
 
 
 def _fv_rows(acc, samples, lo_known, fl, notes, prefix):
