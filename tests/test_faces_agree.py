@@ -55,6 +55,10 @@ CASES = {
     "campaign-bare": (lambda tmp: _campaign("bare"), ["--lo", "300"], []),
     "campaign-damped": (lambda tmp: _campaign("damped"), ["--lo", "300"], []),
     "campaign-common-target-v-lo": (lambda tmp: _campaign("damped"), ["--lo", "300", "--v-lo", "600"], []),
+    "campaign-no-passive-subtraction": (lambda tmp: _campaign("bare"), ["--lo", "300", "--no-passive-subtraction"],
+                                        []),
+    "campaign-range": (lambda tmp: _campaign("bare"), ["--lo", "300", "--range", "0.85:1.2"], []),
+    "levels-range-lo-iterated": (lambda tmp: [_levels_table(tmp / "levels.csv")], ["--range", "0.8:1.15"], []),
     "several-files": (_split_tables, [], []),
     "activation-levels": (lambda tmp: [_levels_table(tmp / "levels.csv")], [], []),
     "isometric-below": (lambda tmp: [write_tidy_table(tmp / "t.csv")], ["--isometric-below", "1"], []),
@@ -126,3 +130,13 @@ def test_a_fit_json_keeps_its_points_and_measured_samples(tmp_path, capsys):
     assert fit.force_velocity_samples is not None
     assert [p.to_dict() for p in fit.points] == doc["points"]
     assert fit.to_dict() == doc
+
+
+@pytest.mark.parametrize("args, force, passive", [([], "active", "subtracted at"),
+                                                   (["--no-passive-subtraction"], "total", "not done")])
+def test_a_fit_json_states_its_normalization(tmp_path, capsys, args, force, passive):
+    fit_json = tmp_path / "fit.json"
+    assert _run(["fit", *map(str, _campaign("bare")), "--lo", "300", *args, "-o", str(fit_json)], capsys)[0] == 0
+    n = json.loads(fit_json.read_text())["normalization"]
+    assert n["force"] == force and n["passive_subtraction"].startswith(passive)
+    assert n["v_lo_source"] == "fitted Hill V0" and "FL at each point's length" in n["rule"]
