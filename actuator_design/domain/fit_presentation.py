@@ -59,6 +59,17 @@ def _force_velocity(fv: dict, unit) -> list:
     return out + _extras(fv)
 
 
+def normalization_text(normalization: dict | None) -> str | None:
+    """The fit's normalization rule in one sentence (None when the fit has none: a table of points)."""
+    if not normalization:
+        return None
+    f0 = "" if normalization.get("f0_n") is None else f" = {fmt(normalization['f0_n'])} N"
+    v_lo = ("VLo not determined" if normalization.get("v_lo_mm_s") is None
+            else f"VLo = {fmt(normalization['v_lo_mm_s'])} mm/s ({normalization['v_lo_source']})")
+    return (f"Normalization: {normalization['rule']}; F0 = FLo{f0} ({normalization['force']} force, as in the "
+            f"force-length fit); {v_lo}; passive force {normalization['passive_subtraction']}.")
+
+
 def fit_items(report) -> tuple:
     """The presentation items of a fit report (tables per law, levels, notes, points)."""
     doc = report.to_dict()
@@ -71,6 +82,8 @@ def fit_items(report) -> tuple:
         items += _force_velocity(fv, unit)
     if doc["activation"] is not None:
         items.append(Line(_levels_line(doc["activation"]["levels"], unit)))
+    stated = normalization_text(doc.get("normalization"))
+    items.extend([Line(stated)] if stated else [])
     items.extend(Line(f"note: {n}", "note") for n in doc["notes"])
     if doc.get("points") is not None:
         items.append(Line(f"{len(doc['points'])} extracted points fitted (listed with --json or in -o FIT.json)"))
