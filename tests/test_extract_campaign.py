@@ -300,3 +300,38 @@ def test_no_orifice_damper_size_brings_the_campaign_muscle_closer_to_the_band(ge
     assert bare + 0.05 < damped[0]
     assert np.all(np.diff(damped) > 0)
     assert damped[-1] < 0.5
+
+
+def test_demo_reports_the_damper_finding_under_both_normalizations(tmp_path, capsys):
+    """`demo --json` judges the variants against their own VLo (the fitted V0 of each report) and against
+    the stated target VLo: the damper raises the largest excursion in the first, lowers it in the
+    second, and the damped muscle, too slow for the target, leaves the rest of 0-1 VLo not assessed."""
+    from actuator_design.cli.main import main
+    from actuator_design.work.demo import TARGET_V_LO_M_S
+
+    assert main(["demo", "-o", str(tmp_path), "--format", "html", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    finding = doc["damper_finding"]
+    assert finding["target_v_lo_mm_s"] == TARGET_V_LO_M_S * 1e3
+    own = {row["variant"].rsplit(", ", 1)[-1]: row for row in finding["own_v_lo"]}
+    target = {row["variant"].rsplit(", ", 1)[-1]: row for row in finding["target_v_lo"]}
+    for report in doc["reports"]:
+        variant = report["candidate"].rsplit(", ", 1)[-1]
+        fit = report["assessment"]["fit"]
+        assert own[variant]["v_lo_mm_s"] == pytest.approx(fit["force_velocity"]["v0_mm_s"], rel=1e-12)
+        criteria = {c["name"]: c for c in report["assessment"]["score"]["criteria"]}
+        assert own[variant]["excursion"] == criteria["force_velocity.band.excursion"]["value"]
+    assert own["damped"]["excursion"] > own["bare"]["excursion"] + 0.15
+    assert target["damped"]["excursion"] < target["bare"]["excursion"] - 0.15
+    assert target["damped"]["coverage"] < 0.5 and target["bare"]["coverage"] == 1.0
+
+
+@pytest.mark.parametrize("target", [0.3, 0.8, 1.0])
+def test_against_any_common_target_the_damper_lowers_the_excursion(target):
+    """Not a property of the stated target: at 300-1000 mm/s the damped curve lies closer to the band."""
+    from actuator_design.work.demo import campaign_options, demo_campaigns
+    from actuator_design.work.pipeline import assess
+
+    exc = {c.name.rsplit("-", 1)[-1]: _excursion(assess(c.paths, campaign_options(c, target))).value
+           for c in demo_campaigns()}
+    assert exc["damped"] < exc["bare"]

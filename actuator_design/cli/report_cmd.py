@@ -52,6 +52,13 @@ def _render(inputs: list, options, *, formats: str, command: str, label: str = "
                        "summary": render_text(summary_items(assessment))}
 
 
+def _assess_only(inputs: list, options):
+    """``(None, assessment dict)``: the assessment alone, nothing rendered."""
+    from actuator_design.work.pipeline import assess
+
+    return None, assess(inputs, options).to_dict()
+
+
 def _call(job):
     """Render one prepared report job in a worker process: ``(documents, summary, warning notes)``.
 
@@ -65,14 +72,20 @@ def _call(job):
     return documents, summary, warning_notes(caught)
 
 
-def _print(results: list[dict], as_json: bool) -> None:
+def _print(results: list[dict], as_json: bool, finding=None) -> None:
     if as_json:
-        emit_json({"reports": [{k: v for k, v in r.items() if k != "summary"} for r in results]})
+        doc = {"reports": [{k: v for k, v in r.items() if k != "summary"} for r in results]}
+        emit_json(doc | ({"damper_finding": finding.to_dict()} if finding is not None else {}))
         return
     for r in results:
         typer.echo(r["summary"], nl=False)
         for path in r["files"]:
             typer.echo(f"  wrote {path}")
+    if finding is not None:
+        from actuator_design.cli.common import console
+        from actuator_design.cli.present import present
+
+        present(console(), finding.presentation())
 
 
 def _exit(results: list[dict], strict: bool) -> None:
@@ -188,14 +201,15 @@ def demo(
 
     The campaign is a synthetic McKibben muscle bench test, bare and with a parallel fixed-orifice
     damper (see data/README.md). One report per variant is written into DIR (default reports/),
-    replacing the previous demo reports. Exit codes as for `report`.
+    replacing the previous demo reports. Klute's damper finding is then judged both ways: each variant
+    against its own VLo (the fitted Hill V0, as in the reports) and every variant against one stated
+    target VLo. Exit codes as for `report`.
     """
     from functools import partial
 
     from actuator_design.outputs import ensure_output_dir
     from actuator_design.report.render import check_report_paths, output_paths, parse_formats, write_report
-    from actuator_design.work.demo import demo_campaigns
-    from actuator_design.work.options import FitOptions, PipelineOptions
+    from actuator_design.work.demo import TARGET_V_LO_M_S, campaign_options, damper_finding, demo_campaigns
     from actuator_design.work.workers import render_in_workers
 
     ensure_output_dir(output)
@@ -204,13 +218,13 @@ def demo(
     paths = [output_paths(output / c.name, parse_formats(formats)) for c in campaigns]
     for c, destinations in zip(campaigns, paths):
         check_report_paths(destinations, inputs=c.paths, force=True)
-    jobs = [partial(_render, list(c.paths),
-                    PipelineOptions(fit=FitOptions(lo_m=c.lo_m), name=c.label, title=c.title,
-                                    display_names=c.display_names),
-                    formats=formats, command=_command_line("demo", args), label=c.name)
-            for c in campaigns]
+    jobs = [partial(_render, list(c.paths), campaign_options(c), formats=formats,
+                    command=_command_line("demo", args), label=c.name) for c in campaigns]
+    jobs += [partial(_assess_only, list(c.paths), campaign_options(c, TARGET_V_LO_M_S)) for c in campaigns]
     rendered = render_in_workers(_call, jobs)
+    reports, targets = rendered[:len(campaigns)], rendered[len(campaigns):]
     results = [summary | {"files": [str(p) for p in write_report(documents, destinations)]}
-               for (documents, summary), destinations in zip(rendered, paths)]
-    _print(results, as_json)
+               for (documents, summary), destinations in zip(reports, paths)]
+    finding = damper_finding([r["assessment"] for r in results], [doc for _, doc in targets])
+    _print(results, as_json, finding)
     _exit(results, strict)

@@ -6,6 +6,10 @@ damper), the files recorded for each, and the normalization the campaign was des
 the tested length of maximal active isometric force at the maximal pressure. A McKibben muscle's
 force rises monotonically with length, so Lo cannot be found at the vertex of a fitted parabola;
 the demo states it, as an experimenter would.
+
+Klute's damper finding is judged under both VLo normalizations (:mod:`actuator_design.domain.damper_finding`):
+each variant against its own VLo (the fitted Hill V0, as the reports do) and every variant against one
+stated target, :data:`TARGET_V_LO_M_S`, as Klute et al. compare against a fixed design requirement.
 """
 
 from __future__ import annotations
@@ -18,6 +22,10 @@ from actuator_design.errors import InputFileError
 from actuator_design.resources import data_file
 
 DESCRIPTION = "truth.json"
+#: The common target VLo [m/s] of the damper comparison: a stated design requirement, between the damped
+#: muscle's unloaded velocity (about 0.32 m/s) and the bare muscle's (about 2.6 m/s). The campaign was not
+#: tuned to it; the README gives the excursions at 0.3-1.0 m/s as well.
+TARGET_V_LO_M_S = 0.6
 
 
 @dataclass(frozen=True)
@@ -80,4 +88,33 @@ def demo_campaigns() -> tuple[DemoCampaign, ...]:
     return tuple(out)
 
 
-__all__ = ["DemoCampaign", "demo_campaigns"]
+def campaign_options(campaign: DemoCampaign, v_lo_m_s: float | None = None):
+    """The pipeline options a variant is run with: its stated Lo, and a target VLo when given."""
+    from actuator_design.work.options import FitOptions, PipelineOptions
+
+    return PipelineOptions(fit=FitOptions(lo_m=campaign.lo_m, v_lo_m_s=v_lo_m_s), name=campaign.label,
+                           title=campaign.title, display_names=campaign.display_names)
+
+
+def damper_finding(own: list[dict], target: list[dict], target_v_lo_m_s: float = TARGET_V_LO_M_S):
+    """The :class:`~actuator_design.domain.damper_finding.DamperFinding` of the variants' assessments.
+
+    Parameters
+    ----------
+    own, target : list of dict
+        Per variant in campaign order, the assessment dict (:meth:`Assessment.to_dict`) with VLo the
+        fitted V0, and with VLo the target.
+    target_v_lo_m_s : float
+        The target VLo [m/s] of ``target``.
+    """
+    from actuator_design.domain.damper_finding import DamperFinding, variant_excursion
+
+    def v_lo(doc):
+        return ((doc.get("fit") or {}).get("normalization") or {}).get("v_lo_mm_s")
+
+    return DamperFinding(target_v_lo_m_s * 1e3,
+                         tuple(variant_excursion(d["score"]["candidate"], d["score"], v_lo(d)) for d in own),
+                         tuple(variant_excursion(d["score"]["candidate"], d["score"], v_lo(d)) for d in target))
+
+
+__all__ = ["DemoCampaign", "TARGET_V_LO_M_S", "campaign_options", "damper_finding", "demo_campaigns"]
