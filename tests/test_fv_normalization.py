@@ -171,3 +171,26 @@ def test_without_a_force_length_fit_rows_are_fitted_as_measured_and_said_so():
     frame, _, _ = _hill_over_fl_table(np.random.default_rng(6))
     report = fit_table(frame, law="force-velocity")
     assert any("not normalized by FL" in n for n in report.notes)
+
+
+def test_extract_states_the_passive_subtraction(capsys):
+    from actuator_design.cli.main import main
+
+    files = [str(f) for f in _files("bare")]
+    assert main(["extract", *files, "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["passive_subtraction"].startswith("subtracted at 23 of 23")
+    releases = [p for p in doc["points"] if p["protocol"] == "isotonic"]
+    assert releases and all(p["passive_force_n"] is not None for p in releases)
+    assert main(["extract", *files, "--no-passive-subtraction"]) == 0
+    assert "passive force: not done (switched off)" in capsys.readouterr().out
+
+
+def test_a_table_of_points_states_its_normalization(tmp_path):
+    frame, _, _ = _hill_over_fl_table(np.random.default_rng(7))
+    path = tmp_path / "points.csv"
+    path.write_text("length [mm],force [N],velocity [mm/s]\n"
+                    + "".join(f"{L * 1e3:.6f},{F:.6f},{V * 1e3:.6f}\n" for L, F, V in frame.values))
+    n = fit_bench([path], PipelineOptions(fit=FitOptions(lo_m=0.15))).fit.normalization
+    assert n["force"] == "as in the table" and n["passive_subtraction"].startswith("as in the table")
+    assert n["v_lo_source"] == "fitted Hill V0" and n["v_lo_mm_s"] > 0

@@ -49,27 +49,31 @@ def command(
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.bench_fit import extract_points
     from actuator_design.work.extract import diagnostics_frame, points_frame
+    from actuator_design.work.extract.passive import passive_statement
     from actuator_design.work.options import PipelineOptions
 
     paths, items = split_paths_and_map(rigfiles, map_items)
     options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
-                              extract=replace(o.extract_options(protocol, window, at_length, no_passive_subtraction), strict=strict))
+                              extract=replace(o.extract_options(protocol, window, at_length, no_passive_subtraction),
+                                              strict=strict))
     sidecar = None if output is None else output.with_name(f"{output.stem}.diagnostics{output.suffix or '.csv'}")
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
         check_output_path(sidecar, inputs=paths, force=force)
     extraction = extract_points(paths, options)
     points = extraction.points
+    passive = passive_statement(points, options.extract.subtract_passive)
     if output is not None:
         write_text_atomic(output, frame_to_csv(points_frame(points)))
         write_text_atomic(sidecar, frame_to_csv(diagnostics_frame(points)))
     if json_out:
-        emit_json({"sources": [str(p) for p in paths], "protocol": protocol, **extraction.to_dict()})
+        emit_json({"sources": [str(p) for p in paths], "protocol": protocol, "passive_subtraction": passive,
+                   **extraction.to_dict()})
         return
     table, legend = _points_table(points)
     out = console()
     out.print(table)
-    for line in legend + _levels_lines(points) + _evidence_lines(extraction):
+    for line in legend + [f"passive force: {passive}"] + _levels_lines(points) + _evidence_lines(extraction):
         out.print(line, markup=False)
     if output is not None:
         out.print(f"wrote {output} (the active points, which `fit` reads) and {sidecar} (every point with its "

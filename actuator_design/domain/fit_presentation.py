@@ -66,8 +66,10 @@ def normalization_text(normalization: dict | None) -> str | None:
     f0 = "" if normalization.get("f0_n") is None else f" = {fmt(normalization['f0_n'])} N"
     v_lo = ("VLo not determined" if normalization.get("v_lo_mm_s") is None
             else f"VLo = {fmt(normalization['v_lo_mm_s'])} mm/s ({normalization['v_lo_source']})")
-    return (f"Normalization: {normalization['rule']}; F0 = FLo{f0} ({normalization['force']} force, as in the "
-            f"force-length fit); {v_lo}; passive force {normalization['passive_subtraction']}.")
+    force = normalization["force"]
+    quantity = f"{force} force, as in the force-length fit" if force in ("active", "total") else "forces as in the table"
+    return (f"Normalization: {normalization['rule']}; F0 = FLo{f0} ({quantity}); {v_lo}; passive force "
+            f"{normalization['passive_subtraction']}.")
 
 
 def fit_items(report) -> tuple:

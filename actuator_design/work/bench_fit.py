@@ -215,9 +215,12 @@ def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
     Returns
     -------
     Extraction
-        The points and the trials that gave none (work loops).
+        The points and the trials that gave none (work loops); releases passive-subtracted against
+        the holds of every file, as :func:`fit_bench` fits them.
     """
     from actuator_design.domain.points import Extraction
+
+    from actuator_design.work.extract.passive import subtract_passive_releases
 
     options = options or PipelineOptions()
     points, skipped = [], []
@@ -227,6 +230,7 @@ def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
         found, _ = extract_recording(table, name, options, len(points))
         points.extend(found.points)
         skipped.extend(found.skipped)
+    points = subtract_passive_releases(points, options.extract.subtract_passive)
     return Extraction(tuple(points), tuple(skipped))
 
 
@@ -304,36 +308,39 @@ def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
 def _with_samples(report: FitReport, points, options: PipelineOptions, source: str) -> FitReport:
     """The report owning its points, the measured force-velocity samples built from them and the fit,
     and the normalization rule they share (:mod:`actuator_design.work.fitting.normalization`)."""
-    from actuator_design.work.extract.force_velocity_samples import force_quantity, force_velocity_samples
-    from actuator_design.work.fitting.normalization import RULE
+    from actuator_design.work.extract.force_velocity_samples import force_velocity_samples
 
+    built = force_velocity_samples(points, report, v_lo=options.fit.v_lo_m_s, source=source) if points else None
+    normalization = _normalization(report, built, points, options)
     if not points:
-        return report
-    built = force_velocity_samples(points, report, v_lo=options.fit.v_lo_m_s, source=source)
+        return replace(report, normalization=normalization)
     notes = tuple(report.notes) + (tuple(built.notes) if built is not None else ())
     if built is not None:
         annotated = {(p.source, p.trial): p for p in built.points}
         points = [annotated.get((p.source, p.trial), p) for p in points]
-    normalization = {
-        "rule": RULE, "force": force_quantity(points),
-        "f0_n": None if built is None else built.f0_n,
-        "v_lo_mm_s": None if built is None or built.v_lo_m_s is None else built.v_lo_m_s * 1e3,
-        "v_lo_source": None if built is None else built.v_lo_method,
-        "passive_subtraction": _passive_statement(points, options.extract.subtract_passive)}
     return replace(report, points=tuple(points), notes=notes, normalization=normalization,
                    force_velocity_samples=built.curve if built is not None else None)
 
 
-def _passive_statement(points, subtract: bool) -> str:
-    """What passive subtraction was done, in one line for every output."""
-    if not subtract:
-        return "not done (switched off): total force is fitted and scored"
-    active = [p for p in points if p.role == "active"]
-    done = sum(p.passive_force_n is not None for p in active)
-    if done == 0:
-        return "none: the recordings have no unactivated data (0 kPa holds or pre-stimulus baseline); total force"
-    return (f"subtracted at {done} of {len(active)} active points (0 kPa holds at the same length, or the "
-            "pre-stimulus baseline)")
+def _normalization(report: FitReport, built, points, options: PipelineOptions) -> dict:
+    """The normalization statement of a fit: the rule, F0's force and value, VLo and its source, the
+    passive subtraction (tables of points are fitted with the forces they hold)."""
+    from actuator_design.work.extract.force_velocity_samples import force_quantity
+    from actuator_design.work.extract.passive import passive_statement
+    from actuator_design.work.fitting.normalization import RULE
+
+    if built is not None:
+        v_lo, source = built.v_lo_m_s, built.v_lo_method
+    else:
+        fv, target = report.force_velocity, options.fit.v_lo_m_s
+        v_lo = target if target is not None else (None if fv is None else fv.refined.v0_m_s)
+        source = "given target" if target is not None else "fitted Hill V0"
+    fl = report.force_length
+    return {"rule": RULE, "force": force_quantity(points) if points else "as in the table",
+            "f0_n": None if fl is None else fl.f0_n, "v_lo_mm_s": None if v_lo is None else v_lo * 1e3,
+            "v_lo_source": source,
+            "passive_subtraction": (passive_statement(points, options.extract.subtract_passive) if points
+                                    else "as in the table: a table of points is fitted with the forces it holds")}
 
 
 __all__ = ["BenchData", "DISPLAY_ROWS", "extract_points", "extract_recording", "fit_bench", "points_table"]

@@ -115,4 +115,24 @@ def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]
     return out
 
 
-__all__ = ["NOT_REQUESTED", "SAME_LENGTH_M", "passive_at", "subtract_passive", "subtract_passive_releases"]
+def passive_statement(points, subtract: bool) -> str:
+    """What passive subtraction was done to ``points``, in one line for every output.
+
+    Parameters
+    ----------
+    points : sequence of BenchPoint
+    subtract : bool
+        Whether subtraction was asked for.
+    """
+    if not subtract:
+        return "not done (switched off): total force is fitted and scored"
+    active = [p for p in points if p.role == "active"]
+    done = sum(p.passive_force_n is not None for p in active)
+    if done == 0:
+        return "none: the recordings have no unactivated data (0 kPa holds or pre-stimulus baseline); total force"
+    return (f"subtracted at {done} of {len(active)} active points (0 kPa holds at the same length, or the "
+            "pre-stimulus baseline)")
+
+
+__all__ = ["NOT_REQUESTED", "SAME_LENGTH_M", "passive_at", "passive_statement", "subtract_passive",
+           "subtract_passive_releases"]
