@@ -53,7 +53,10 @@ def command(
 
     Rows: force-length uses isometric rows (no velocity column, or |velocity| <= --isometric-below);
     force-velocity uses rows with a velocity (V >= 0 for Hill's law, isometric rows anchoring F0;
-    V < 0 for the eccentric asymptote), leaving out isometric rows farther than 2 % from Lo. With an
+    V < 0 for the eccentric asymptote), leaving out isometric rows farther than 2 % from Lo; each
+    force-velocity row is normalized by FL at its own length from the force-length fit of its level,
+    and VLo is the fitted V0 unless --v-lo gives a target (the rule is printed). --range L0:L1 fits
+    force-length only on that L/Lo range. With an
     activation column each level is fitted and the highest counts as maximal; --f0, --v-lo and
     --bounds apply to that level. When Hill's law cannot be fitted with --law both, the force-length
     fit is kept and a note says why. Exit codes: 0 ok, 2 usage, 3 bad input, 4 fit failure,

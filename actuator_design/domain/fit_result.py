@@ -25,8 +25,8 @@ force-velocity curve built from them, which the comparator scores; both are null
 table of points. ``normalization`` states the one rule the fit, the samples and the comparator share
 (:mod:`actuator_design.work.fitting.normalization`): FL at each point's length, which force F0 is
 (``"active"`` or ``"total"``), VLo and where it came from (``"fitted Hill V0"`` or ``"given target"``),
-and what passive subtraction was done. They are read back with the fit, so ``check FIT.json`` scores exactly what
-``report`` scores.
+and what passive subtraction was done. They are read back with the fit, so ``check FIT.json`` scores
+exactly what ``report`` scores.
 
 ``rms`` is the residual RMS of the normalized force (F/FLo) and ``rms_n`` the same in newtons.
 ``length_range`` is the measured length range normalized, ``[L_min/Lo, L_max/Lo]``, and

@@ -28,9 +28,10 @@ force-velocity part from another); two sources of the same part are an error.
 How bench force-velocity is judged
 ----------------------------------
 Every bench candidate with isotonic releases carries its *measured* force-velocity samples
-(:func:`actuator_design.work.extract.force_velocity_samples.force_velocity_samples`: ``f = F/F0``
-with F0 the force held before the releases, ``v = V/VLo`` with VLo the unloaded velocity
-extrapolated from the fastest releases, or ``v_lo_m_s`` when given), and the comparator judges the
+(:func:`actuator_design.work.extract.force_velocity_samples.force_velocity_samples`: ``f = F/FL(L)``
+with FL at each release's length from the force-length fit of its level, F0 = FLo the same force,
+active or total, as the force-length points; ``v = V/VLo`` with VLo the fitted Hill V0, or
+``v_lo_m_s`` when given), and the comparator judges the
 force-velocity band, sanity and eccentric criteria on them; the Hill fit, when it converges, is
 checked against eq (3d)-(3e). When Hill's law cannot be fitted (a damper's ``v|v|`` force is
 concave where the hyperbola is convex), the parameters are "not assessed" but the measured curve
