@@ -71,7 +71,9 @@ def test_damped_fit_is_reported_as_the_linear_limit(fit_doc):
 
 def test_linear_limit_rms_is_that_of_the_best_line(fit_doc, damped_files):
     """Evaluated stably, the limit's RMS is the least-squares straight line's (np.polyfit) through the
-    same samples, to 0.1 %, and its F0 and V0 are the line's intercept and zero crossing (0.5 %)."""
+    same samples, to 0.1 %, and its F0 and V0 are the line's intercept and zero crossing (0.5 %). The
+    samples are the forces the fit sees: each normalized by FL at its length (eq 1 of the force-length
+    fit, evaluated here in closed form) and expressed at Lo."""
     from actuator_design.work.bench_fit import fit_bench
     from actuator_design.work.options import FitOptions, PipelineOptions
     from pathlib import Path
@@ -83,8 +85,11 @@ def test_linear_limit_rms_is_that_of_the_best_line(fit_doc, damped_files):
     top = table[table["activation"] > 0.9 * table["activation"].max()]
     fv = bench.fit.force_velocity
     used = top[(top["velocity"] > 0) | (np.abs(top["length"] / 0.3 - 1) <= 0.02)]
-    slope, intercept = np.polyfit(used["velocity"], used["force"], 1)
-    residual = used["force"] - (intercept + slope * used["velocity"])
+    fl = bench.fit.force_length
+    l = used["length"] / fl.lo_m
+    force = used["force"] / (fl.k1 * l * l + fl.k2 * l + fl.k3)
+    slope, intercept = np.polyfit(used["velocity"], force, 1)
+    residual = force - (intercept + slope * used["velocity"])
     assert fv.quality.n == len(used)
     assert fv.refined.rms_n == pytest.approx(float(np.sqrt(np.mean(residual ** 2))), rel=1e-3)
     assert fv.refined.f0_n == pytest.approx(intercept, rel=5e-3)
