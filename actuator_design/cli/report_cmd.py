@@ -52,11 +52,13 @@ def _render(inputs: list, options, *, formats: str, command: str, label: str = "
                        "summary": render_text(summary_items(assessment))}
 
 
-def _assess_only(inputs: list, options):
-    """``(None, assessment dict)``: the assessment alone, nothing rendered."""
+def _render_demo(inputs: list, options, target_options, **kwargs):
+    """One demo variant: its report rendered (VLo its fitted V0) and its assessment against the target
+    VLo (``summary["target_assessment"]``, an assessment dict), in one job; nothing is written."""
     from actuator_design.work.pipeline import assess
 
-    return None, assess(inputs, options).to_dict()
+    documents, summary = _render(inputs, options, **kwargs)
+    return documents, summary | {"target_assessment": assess(inputs, target_options).to_dict()}
 
 
 def _call(job):
@@ -218,13 +220,12 @@ def demo(
     paths = [output_paths(output / c.name, parse_formats(formats)) for c in campaigns]
     for c, destinations in zip(campaigns, paths):
         check_report_paths(destinations, inputs=c.paths, force=True)
-    jobs = [partial(_render, list(c.paths), campaign_options(c), formats=formats,
-                    command=_command_line("demo", args), label=c.name) for c in campaigns]
-    jobs += [partial(_assess_only, list(c.paths), campaign_options(c, TARGET_V_LO_M_S)) for c in campaigns]
+    jobs = [partial(_render_demo, list(c.paths), campaign_options(c), campaign_options(c, TARGET_V_LO_M_S),
+                    formats=formats, command=_command_line("demo", args), label=c.name) for c in campaigns]
     rendered = render_in_workers(_call, jobs)
-    reports, targets = rendered[:len(campaigns)], rendered[len(campaigns):]
+    targets = [summary.pop("target_assessment") for _, summary in rendered]
     results = [summary | {"files": [str(p) for p in write_report(documents, destinations)]}
-               for (documents, summary), destinations in zip(reports, paths)]
-    finding = damper_finding([r["assessment"] for r in results], [doc for _, doc in targets])
+               for (documents, summary), destinations in zip(rendered, paths)]
+    finding = damper_finding([r["assessment"] for r in results], targets)
     _print(results, as_json, finding)
     _exit(results, strict)

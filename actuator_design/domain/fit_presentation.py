@@ -59,17 +59,19 @@ def _force_velocity(fv: dict, unit) -> list:
     return out + _extras(fv)
 
 
-def normalization_text(normalization: dict | None) -> str | None:
-    """The fit's normalization rule in one sentence (None when the fit has none: a table of points)."""
+def normalization_lines(normalization: dict | None) -> tuple[str, ...]:
+    """The fit's normalization rule as short lines (none when the fit states none)."""
     if not normalization:
-        return None
+        return ()
     f0 = "" if normalization.get("f0_n") is None else f" = {fmt(normalization['f0_n'])} N"
     v_lo = ("VLo not determined" if normalization.get("v_lo_mm_s") is None
             else f"VLo = {fmt(normalization['v_lo_mm_s'])} mm/s ({normalization['v_lo_source']})")
     force = normalization["force"]
     quantity = f"{force} force, as in the force-length fit" if force in ("active", "total") else "forces as in the table"
-    return (f"Normalization: {normalization['rule']}; F0 = FLo{f0} ({quantity}); {v_lo}; passive force "
-            f"{normalization['passive_subtraction']}.")
+    return ("Normalization: each force-velocity point divided by FL at its own length (eq 2), from the "
+            "force-length fit at its level",
+            f"F0 = FLo{f0} ({quantity}); {v_lo}",
+            f"Passive force: {normalization['passive_subtraction']}")
 
 
 def fit_items(report) -> tuple:
@@ -84,8 +86,7 @@ def fit_items(report) -> tuple:
         items += _force_velocity(fv, unit)
     if doc["activation"] is not None:
         items.append(Line(_levels_line(doc["activation"]["levels"], unit)))
-    stated = normalization_text(doc.get("normalization"))
-    items.extend([Line(stated)] if stated else [])
+    items.extend(Line(text) for text in normalization_lines(doc.get("normalization")))
     items.extend(Line(f"note: {n}", "note") for n in doc["notes"])
     if doc.get("points") is not None:
         items.append(Line(f"{len(doc['points'])} extracted points fitted (listed with --json or in -o FIT.json)"))

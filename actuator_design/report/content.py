@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from datetime import datetime
 
 from actuator_design.domain.assessment import Assessment
-from actuator_design.domain.fit_presentation import normalization_text
+from actuator_design.domain.fit_presentation import normalization_lines
 from actuator_design.domain.fit_result import FitQuality
 from actuator_design.domain.score import FAIL, INCOMPLETE, PASS
 from actuator_design.formatting import activation_text, fmt
@@ -302,9 +302,9 @@ def build_content(assessment: Assessment, figures: tuple[Figure, ...], extractio
     fl_fig, fv_fig = figures
     peak = assessment.peak_power
     fv_paragraphs = []
-    stated = None if assessment.fit is None else normalization_text(assessment.fit.normalization)
+    stated = () if assessment.fit is None else normalization_lines(assessment.fit.normalization)
     if stated:
-        fv_paragraphs.append(stated)
+        fv_paragraphs.append(". ".join(stated) + ".")
     if peak is not None:
         dims = ""
         if peak.power_w is not None and peak.velocity_mm_s is not None:

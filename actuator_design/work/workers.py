@@ -4,8 +4,9 @@
 parent writes every file, so a worker can never replace an output after the parent was interrupted.
 Each worker ignores SIGINT (Ctrl-C reaches the whole process group; the parent answers it), takes the
 default action on SIGTERM, and on Linux asks the kernel to send it SIGTERM when the parent dies, even
-by SIGKILL. When the parent is interrupted it cancels the pending jobs and terminates the workers
-before the interrupt goes on.
+by SIGKILL. The parent holds SIGINT and SIGTERM back while it forks the workers, so an interrupt is
+answered only once every worker is known; it then cancels the pending jobs and terminates the
+workers before the interrupt goes on.
 """
 
 from __future__ import annotations
@@ -17,12 +18,16 @@ import sys
 from typing import Callable, Sequence
 
 _PR_SET_PDEATHSIG = 1
+#: Signals held back while the workers are forked, so that every worker is known to the pool when the
+#: parent answers them (a signal landing inside fork would leave an unregistered worker running).
+_STOP_SIGNALS = {signal.SIGINT, signal.SIGTERM}
 
 
 def _worker_setup(parent: int) -> None:
     """Signal handling of a worker process (see the module docstring)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOP_SIGNALS)   # blocked by the parent while it forked us
     if sys.platform.startswith("linux"):
         with contextlib.suppress(OSError, AttributeError):
             import ctypes
@@ -33,12 +38,15 @@ def _worker_setup(parent: int) -> None:
 
 
 def _stop(pool) -> None:
-    """Cancel pending jobs and terminate the pool's worker processes now."""
+    """Cancel pending jobs and terminate the pool's worker processes now.
+
+    The processes are taken before ``shutdown``, which forgets them (``_processes`` becomes None)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    for process in processes:
         with contextlib.suppress(Exception):
             process.terminate()
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    for process in processes:
         with contextlib.suppress(Exception):
             process.join(5)
 
@@ -65,7 +73,12 @@ def render_in_workers(call: Callable, jobs: Sequence, workers: int | None = None
     else:
         pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_setup, initargs=(os.getpid(),))
         try:
-            outcomes = list(pool.map(call, jobs))
+            previous = signal.pthread_sigmask(signal.SIG_BLOCK, _STOP_SIGNALS)
+            try:
+                futures = [pool.submit(call, job) for job in jobs]     # forks every worker
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+            outcomes = [future.result() for future in futures]
         except BaseException:
             _stop(pool)
             raise

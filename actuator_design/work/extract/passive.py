@@ -129,8 +129,8 @@ def passive_statement(points, subtract: bool) -> str:
     active = [p for p in points if p.role == "active"]
     done = sum(p.passive_force_n is not None for p in active)
     if done == 0:
-        return "none: the recordings have no unactivated data (0 kPa holds or pre-stimulus baseline); total force"
-    return (f"subtracted at {done} of {len(active)} active points (0 kPa holds at the same length, or the "
+        return "none: no unactivated data (0 kPa holds, pre-stimulus baseline) in the recordings; total force"
+    return (f"subtracted at {done} of {len(active)} active points (0 kPa holds at their length, or the "
             "pre-stimulus baseline)")
 
 
