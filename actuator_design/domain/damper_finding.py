@@ -65,7 +65,8 @@ class DamperFinding(Reporting):
     target: tuple
 
     def __repr__(self) -> str:
-        pairs = ", ".join(f"{o.variant}: {fmt(o.excursion)} / {fmt(t.excursion)} FLo" for o, t in zip(self.own, self.target))
+        pairs = ", ".join(f"{o.variant}: {fmt(o.excursion)} / {fmt(t.excursion)} FLo"
+                          for o, t in zip(self.own, self.target))
         return f"<DamperFinding own VLo / target {fmt(self.target_v_lo_mm_s)} mm/s: {pairs}>"
 
     def to_dict(self) -> dict:

@@ -67,7 +67,8 @@ def normalization_lines(normalization: dict | None) -> tuple[str, ...]:
     v_lo = ("VLo not determined" if normalization.get("v_lo_mm_s") is None
             else f"VLo = {fmt(normalization['v_lo_mm_s'])} mm/s ({normalization['v_lo_source']})")
     force = normalization["force"]
-    quantity = f"{force} force, as in the force-length fit" if force in ("active", "total") else "forces as in the table"
+    quantity = (f"{force} force, as in the force-length fit" if force in ("active", "total")
+                else "forces as in the table")
     return ("Normalization: each force-velocity point divided by FL at its own length (eq 2), from the "
             "force-length fit at its level",
             f"F0 = FLo{f0} ({quantity}); {v_lo}",

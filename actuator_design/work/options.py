@@ -139,7 +139,8 @@ class FitOptions:
         if self.length_range is not None:
             low, high = (float(v) for v in self.length_range)
             if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
-                raise UsageError(f"length_range must be (low, high) with 0 < low < high in L/Lo, not {self.length_range}")
+                raise UsageError("length_range must be (low, high) with 0 < low < high in L/Lo, not "
+                                 f"{self.length_range}")
             object.__setattr__(self, "length_range", (low, high))
         if self.law not in LAWS:
             raise UsageError(f"law must be one of {', '.join(LAWS)}, not {self.law!r}")
