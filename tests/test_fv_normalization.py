@@ -125,9 +125,9 @@ def test_without_passive_subtraction_total_force_is_fitted_and_stated(truth):
     assert report.force_length.f0_n - subtracted.force_length.f0_n == pytest.approx(passive, abs=0.3)
 
 
-def _hill_over_fl_table(rng):
-    """Holds at 0.8-1.15 Lo and releases at 0.85-0.98 Lo whose force is FL(L) times Hill's law, with
-    load-cell noise: eq (2) with FL at the release length (Klute et al. 2002)."""
+def _hill_over_fl_table(rng, release_l=(0.98, 0.85)):
+    """Holds at 0.8-1.15 Lo and releases at ``release_l`` Lo (slowest first) whose force is FL(L) times
+    Hill's law, with load-cell noise: eq (2) with FL at the release length (Klute et al. 2002)."""
     import pandas as pd
 
     lo, f_lo, k = 0.15, 400.0, (-6.25, 12.5, -5.25)
@@ -139,7 +139,7 @@ def _hill_over_fl_table(rng):
 
     b = a_rel * v0
     rows = [(L, fl(L) + rng.normal(0, 1.0), 0.0) for L in np.repeat(np.linspace(0.8, 1.15, 8) * lo, 3)]
-    for v, L in zip(np.linspace(0.05, 0.8, 10) * v0, np.linspace(0.98, 0.85, 10) * lo):
+    for v, L in zip(np.linspace(0.05, 0.8, 10) * v0, np.linspace(*release_l, 10) * lo):
         rows.append((L, fl(L) * (b * (1 + a_rel) / (v + b) - a_rel) + rng.normal(0, 1.0), v))
     frame = pd.DataFrame(rows, columns=["length", "force", "velocity"])
     return frame, a_rel, v0
@@ -194,3 +194,19 @@ def test_a_table_of_points_states_its_normalization(tmp_path):
     n = fit_bench([path], PipelineOptions(fit=FitOptions(lo_m=0.15))).fit.normalization
     assert n["force"] == "as in the table" and n["passive_subtraction"].startswith("as in the table")
     assert n["v_lo_source"] == "fitted Hill V0" and n["v_lo_mm_s"] > 0
+
+
+def test_drawn_points_of_a_table_follow_the_fit_normalization():
+    """Without measured samples the figures draw the fitted rows, divided by FL at their length like the
+    fit: releases at 0.85 Lo (FL = 0.86 FLo) fall on the true normalized Hill curve (1 N noise on
+    FL > 300 N), where F/F0 would read up to 0.11 low."""
+    from actuator_design.work.pipeline import measured_points
+
+    frame, a_rel, v0 = _hill_over_fl_table(np.random.default_rng(8), release_l=(0.85, 0.85))
+    report = fit_table(frame, lo=0.15)
+    drawn = {p.kind: p for p in measured_points({c: frame[c].to_numpy() for c in frame}, report)}
+    fv = drawn["force_velocity"]
+    v = np.asarray(fv.x) * report.force_velocity.refined.v0_m_s / v0          # V / true V0
+    truth = a_rel * (1 + a_rel) / (v + a_rel) - a_rel
+    assert len(fv.x) == 3 + 10                 # the three holds at Lo anchor F0, then the ten releases
+    assert np.max(np.abs(np.asarray(fv.f) - truth)) < 0.02

@@ -165,8 +165,10 @@ def measured_points(table, report: FitReport, isometric_velocity: float = DEFAUL
     Force-length: isometric rows (``|velocity| <= isometric_velocity`` [m/s] or no velocity column), ``L/Lo`` and
     ``F/FLo``. Force-velocity: the measured samples when given (a
     :class:`~actuator_design.domain.candidate.SampledCurve`, normalized as scored), else rows with
-    a velocity, ``V/VLo`` and ``F/F0``, leaving out isometric rows farther than 2 % from Lo as the
-    fit does (:mod:`actuator_design.work.fitting.table`). The measured samples are the report's own
+    a velocity, ``V/VLo`` and ``F/F0`` with each force divided by FL at its length relative to FLo
+    and rows FL cannot normalize left out (:mod:`actuator_design.work.fitting.normalization`), and
+    isometric rows farther than 2 % from Lo left out, as the fit does
+    (:mod:`actuator_design.work.fitting.table`). The measured samples are the report's own
     (``report.force_velocity_samples``).
     """
     from actuator_design.work.fitting.table import FV_LENGTH_WINDOW
@@ -194,12 +196,16 @@ def measured_points(table, report: FitReport, isometric_velocity: float = DEFAUL
                                   label=f"measured releases{level} (scored)"))
     elif fv is not None and has_v:
         sel = rows.copy()
+        scale = np.full(len(force), fv.refined.f0_n)
         if fl is not None and "length" in table:
+            from actuator_design.work.fitting.normalization import fl_at_length
+
             length = np.asarray(table["length"], dtype=float)
             far = iso & (np.abs(length / fl.lo_m - 1.0) > FV_LENGTH_WINDOW)
-            sel &= ~far
+            scale = fl_at_length(fl, length) * fv.refined.f0_n / fl.f0_n
+            sel &= ~far & np.isfinite(scale)
         v_ref = fv.v_lo_m_s if fv.v_lo_m_s is not None else fv.refined.v0_m_s
-        out.append(MeasuredPoints("force_velocity", velocity[sel] / v_ref, force[sel] / fv.refined.f0_n,
+        out.append(MeasuredPoints("force_velocity", velocity[sel] / v_ref, force[sel] / scale[sel],
                                   label=f"bench points{level}"))
     return tuple(p for p in out if p.x)
 
