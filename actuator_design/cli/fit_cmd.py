@@ -24,9 +24,11 @@ def command(
     v_lo: Optional[float] = o.VLoOption,
     bounds: str = o.BoundsOption,
     isometric_below: float = o.IsometricBelowOption,
+    fit_range: Optional[str] = o.RangeOption,
     protocol: str = o.ProtocolOption,
     window: Optional[List[str]] = o.WindowOption,
     at_length: Optional[float] = o.AtLengthOption,
+    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
     reader: Optional[str] = o.ReaderOption,
     old_format: Optional[str] = o.OldReaderOption,
     map_items: Optional[List[str]] = o.MapOption,
@@ -51,7 +53,10 @@ def command(
 
     Rows: force-length uses isometric rows (no velocity column, or |velocity| <= --isometric-below);
     force-velocity uses rows with a velocity (V >= 0 for Hill's law, isometric rows anchoring F0;
-    V < 0 for the eccentric asymptote), leaving out isometric rows farther than 2 % from Lo. With an
+    V < 0 for the eccentric asymptote), leaving out isometric rows farther than 2 % from Lo; each
+    force-velocity row is normalized by FL at its own length from the force-length fit of its level,
+    and VLo is the fitted V0 unless --v-lo gives a target (the rule is printed). --range L0:L1 fits
+    force-length only on that L/Lo range. With an
     activation column each level is fitted and the highest counts as maximal; --f0, --v-lo and
     --bounds apply to that level. When Hill's law cannot be fitted with --law both, the force-length
     fit is kept and a note says why. Exit codes: 0 ok, 2 usage, 3 bad input, 4 fit failure,
@@ -63,8 +68,8 @@ def command(
 
     paths, items = split_paths_and_map(data, map_items)
     options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length),
-                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below))
+                              extract=o.extract_options(protocol, window, at_length, no_passive_subtraction),
+                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below, fit_range))
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
 

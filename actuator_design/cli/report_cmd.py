@@ -52,6 +52,15 @@ def _render(inputs: list, options, *, formats: str, command: str, label: str = "
                        "summary": render_text(summary_items(assessment))}
 
 
+def _render_demo(inputs: list, options, target_options, **kwargs):
+    """One demo variant: its report rendered (VLo its fitted V0) and its assessment against the target
+    VLo (``summary["target_assessment"]``, an assessment dict), in one job; nothing is written."""
+    from actuator_design.work.pipeline import assess
+
+    documents, summary = _render(inputs, options, **kwargs)
+    return documents, summary | {"target_assessment": assess(inputs, target_options).to_dict()}
+
+
 def _call(job):
     """Render one prepared report job in a worker process: ``(documents, summary, warning notes)``.
 
@@ -65,14 +74,20 @@ def _call(job):
     return documents, summary, warning_notes(caught)
 
 
-def _print(results: list[dict], as_json: bool) -> None:
+def _print(results: list[dict], as_json: bool, finding=None) -> None:
     if as_json:
-        emit_json({"reports": [{k: v for k, v in r.items() if k != "summary"} for r in results]})
+        doc = {"reports": [{k: v for k, v in r.items() if k != "summary"} for r in results]}
+        emit_json(doc | ({"damper_finding": finding.to_dict()} if finding is not None else {}))
         return
     for r in results:
         typer.echo(r["summary"], nl=False)
         for path in r["files"]:
             typer.echo(f"  wrote {path}")
+    if finding is not None:
+        from actuator_design.cli.common import console
+        from actuator_design.cli.present import present
+
+        present(console(), finding.presentation())
 
 
 def _exit(results: list[dict], strict: bool) -> None:
@@ -104,9 +119,11 @@ def command(
     v_lo: Optional[float] = o.VLoOption,
     bounds: str = o.BoundsOption,
     isometric_below: float = o.IsometricBelowOption,
+    fit_range: Optional[str] = o.RangeOption,
     protocol: str = o.ProtocolOption,
     window: Optional[List[str]] = o.WindowOption,
     at_length: Optional[float] = o.AtLengthOption,
+    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
     reader: Optional[str] = o.ReaderOption,
     map_items: Optional[List[str]] = o.MapOption,
     profile: Optional[Path] = o.ProfileOption,
@@ -131,8 +148,8 @@ def command(
 
     paths, items = split_paths_and_map(inputs, map_items)
     options = PipelineOptions(rig=o.rig_options(reader, items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length),
-                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below),
+                              extract=o.extract_options(protocol, window, at_length, no_passive_subtraction),
+                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below, fit_range),
                               envelope=o.envelope_options(envelope, rows, literature),
                               compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
                                                          eccentric_range),
@@ -186,14 +203,15 @@ def demo(
 
     The campaign is a synthetic McKibben muscle bench test, bare and with a parallel fixed-orifice
     damper (see data/README.md). One report per variant is written into DIR (default reports/),
-    replacing the previous demo reports. Exit codes as for `report`.
+    replacing the previous demo reports. Klute's damper finding is then judged both ways: each variant
+    against its own VLo (the fitted Hill V0, as in the reports) and every variant against one stated
+    target VLo. Exit codes as for `report`.
     """
     from functools import partial
 
     from actuator_design.outputs import ensure_output_dir
     from actuator_design.report.render import check_report_paths, output_paths, parse_formats, write_report
-    from actuator_design.work.demo import demo_campaigns
-    from actuator_design.work.options import FitOptions, PipelineOptions
+    from actuator_design.work.demo import TARGET_V_LO_M_S, campaign_options, damper_finding, demo_campaigns
     from actuator_design.work.workers import render_in_workers
 
     ensure_output_dir(output)
@@ -202,13 +220,12 @@ def demo(
     paths = [output_paths(output / c.name, parse_formats(formats)) for c in campaigns]
     for c, destinations in zip(campaigns, paths):
         check_report_paths(destinations, inputs=c.paths, force=True)
-    jobs = [partial(_render, list(c.paths),
-                    PipelineOptions(fit=FitOptions(lo_m=c.lo_m), name=c.label, title=c.title,
-                                    display_names=c.display_names),
-                    formats=formats, command=_command_line("demo", args), label=c.name)
-            for c in campaigns]
+    jobs = [partial(_render_demo, list(c.paths), campaign_options(c), campaign_options(c, TARGET_V_LO_M_S),
+                    formats=formats, command=_command_line("demo", args), label=c.name) for c in campaigns]
     rendered = render_in_workers(_call, jobs)
+    targets = [summary.pop("target_assessment") for _, summary in rendered]
     results = [summary | {"files": [str(p) for p in write_report(documents, destinations)]}
                for (documents, summary), destinations in zip(rendered, paths)]
-    _print(results, as_json)
+    finding = damper_finding([r["assessment"] for r in results], targets)
+    _print(results, as_json, finding)
     _exit(results, strict)

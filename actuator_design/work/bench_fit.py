@@ -229,9 +229,12 @@ def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
     Returns
     -------
     Extraction
-        The points and the trials that gave none (work loops).
+        The points and the trials that gave none (work loops); releases passive-subtracted against
+        the holds of every file, as :func:`fit_bench` fits them.
     """
     from actuator_design.domain.points import Extraction
+
+    from actuator_design.work.extract.passive import subtract_passive_releases
 
     options = options or PipelineOptions()
     points, skipped = [], []
@@ -241,6 +244,7 @@ def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
         found, _ = extract_recording(table, name, options, len(points))
         points.extend(found.points)
         skipped.extend(found.skipped)
+    points = subtract_passive_releases(points, options.extract.subtract_passive)
     return Extraction(tuple(points), tuple(skipped))
 
 
@@ -283,6 +287,9 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
             streams.append(stream.chunks if stream else [item])
     sources = list(streams)
     if points:
+        from actuator_design.work.extract.passive import subtract_passive_releases
+
+        points = subtract_passive_releases(points, options.extract.subtract_passive)
         sources.append([points_table(points)])
         columns.update(sources[-1][0].columns)
     source = ", ".join(options.display_names.get(str(name), str(name)) for name, _ in items)
@@ -325,6 +332,12 @@ def fit_point_sets(point_sets, options: PipelineOptions, source: str) -> FitRepo
     ValidationError, FitError
         As :func:`fit_bench`.
     """
+    from actuator_design.work.extract.passive import subtract_passive_releases
+
+    sizes = [len(points) for points in point_sets]
+    pooled = subtract_passive_releases([p for points in point_sets for p in points], options.extract.subtract_passive)
+    bounds = list(itertools.accumulate([0, *sizes]))
+    point_sets = [pooled[a:b] for a, b in zip(bounds, bounds[1:])]  # releases against every set's 0 kPa holds
     tables = [points_table(points) for points in point_sets if any(p.role == "active" for p in points)]
     if not tables:
         raise InputFileError("no steady-state points were extracted; check the recordings' trials with "
@@ -335,8 +348,7 @@ def fit_point_sets(point_sets, options: PipelineOptions, source: str) -> FitRepo
                 table["velocity"] = 0.0
     if not all("activation" in t.columns for t in tables):
         tables = [t.drop(columns="activation", errors="ignore") for t in tables]
-    points = [p for points in point_sets for p in points]
-    return _with_samples(_fit(tables, options, source), points, options, source)
+    return _with_samples(_fit(tables, options, source), list(pooled), options, source)
 
 
 def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
@@ -351,19 +363,45 @@ def _fit(chunks, options: PipelineOptions, source: str) -> FitReport:
     return fit_table(chunks, law=fit.law, lo=fit.lo_m, f0=fit.f0_n, v_lo=fit.v_lo_m_s, bounds=fit.bounds,
                      isometric_velocity=fit.isometric_velocity_m_s, source=source,
                      levels=nominal_levels(profile) if profile is not None else None,
-                     force_velocity_failure="note" if fit.law == "both" else "raise")
+                     force_velocity_failure="note" if fit.law == "both" else "raise", length_range=fit.length_range)
 
 
 def _with_samples(report: FitReport, points, options: PipelineOptions, source: str) -> FitReport:
-    """The report owning its points and the measured force-velocity samples built from them."""
+    """The report owning its points, the measured force-velocity samples built from them and the fit,
+    and the normalization rule they share (:mod:`actuator_design.work.fitting.normalization`)."""
     from actuator_design.work.extract.force_velocity_samples import force_velocity_samples
 
+    built = force_velocity_samples(points, report, v_lo=options.fit.v_lo_m_s, source=source) if points else None
+    normalization = _normalization(report, built, points, options)
     if not points:
-        return report
-    built = force_velocity_samples(points, v_lo=options.fit.v_lo_m_s, source=source)
+        return replace(report, normalization=normalization)
     notes = tuple(report.notes) + (tuple(built.notes) if built is not None else ())
-    return replace(report, points=tuple(points), notes=notes,
+    if built is not None:
+        annotated = {(p.source, p.trial): p for p in built.points}
+        points = [annotated.get((p.source, p.trial), p) for p in points]
+    return replace(report, points=tuple(points), notes=notes, normalization=normalization,
                    force_velocity_samples=built.curve if built is not None else None)
+
+
+def _normalization(report: FitReport, built, points, options: PipelineOptions) -> dict:
+    """The normalization statement of a fit: the rule, F0's force and value, VLo and its source, the
+    passive subtraction (tables of points are fitted with the forces they hold)."""
+    from actuator_design.work.extract.force_velocity_samples import force_quantity
+    from actuator_design.work.extract.passive import passive_statement
+    from actuator_design.work.fitting.normalization import RULE
+
+    if built is not None:
+        v_lo, source = built.v_lo_m_s, built.v_lo_method
+    else:
+        fv, target = report.force_velocity, options.fit.v_lo_m_s
+        v_lo = target if target is not None else (None if fv is None else fv.refined.v0_m_s)
+        source = "given target" if target is not None else "fitted Hill V0"
+    fl = report.force_length
+    return {"rule": RULE, "force": force_quantity(points) if points else "as in the table",
+            "f0_n": None if fl is None else fl.f0_n, "v_lo_mm_s": None if v_lo is None else v_lo * 1e3,
+            "v_lo_source": source,
+            "passive_subtraction": (passive_statement(points, options.extract.subtract_passive) if points
+                                    else "as in the table: a table of points is fitted with the forces it holds")}
 
 
 __all__ = ["BenchData", "DISPLAY_ROWS", "extract_found", "extract_points", "extract_recording", "fit_bench",

@@ -8,8 +8,9 @@ appear only at the CLI and file edges.
 Stages and their options:
 
 - load: :class:`RigOptions` (reader, channel mapping, rig profile, worksheet);
-- extract: :class:`ExtractOptions` (protocol, explicit windows);
-- fit: :class:`FitOptions` (laws, Lo, FLo, VLo, bounds, the isometric velocity threshold);
+- extract: :class:`ExtractOptions` (protocol, explicit windows, passive subtraction);
+- fit: :class:`FitOptions` (laws, Lo, FLo, VLo, bounds, the isometric velocity threshold, the
+  force-length fit range);
 - score: :class:`EnvelopeOptions` (which envelope) and
   :class:`~actuator_design.work.compare.settings.CompareSettings` (how strictly);
 - assess: :class:`PipelineOptions`, all of the above plus names for the report.
@@ -78,18 +79,23 @@ class ExtractOptions:
         Length [m] at which isovelocity ramps are evaluated (None: each ramp's mid-length).
     strict : bool
         Refuse a point that carries a warning (an explicit window over an unsteady force).
+    subtract_passive : bool
+        Subtract the passive force measured without activation at each point's length (0 kPa holds, a
+        pre-stimulus baseline) from holds and releases; False keeps total force.
     """
 
     protocol: str = "auto"
     window: tuple | None = None
     at_length_m: float | None = None
     strict: bool = False
+    subtract_passive: bool = True
 
     def settings(self):
         """The extraction thresholds (:class:`~actuator_design.work.extract.points.ExtractSettings`)."""
         from actuator_design.work.extract import ExtractSettings
 
-        return ExtractSettings(at_length_m=self.at_length_m, strict=self.strict)
+        return ExtractSettings(at_length_m=self.at_length_m, strict=self.strict,
+                               subtract_passive=self.subtract_passive)
 
     def __post_init__(self):
         if self.protocol not in PROTOCOLS:
@@ -116,6 +122,9 @@ class FitOptions:
         None (unconstrained: the data speak) or an envelope name whose eq (3) bounds constrain the fit.
     isometric_velocity_m_s : float
         Rows with ``|velocity|`` up to this are isometric [m/s].
+    length_range : (float, float) or None
+        Fit force-length only on lengths within this range [L/Lo] (e.g. ``(0.7, 1.2)``, the envelope's
+        operating range); Lo is iterated when not given. None: every isometric row.
     """
 
     law: str = "both"
@@ -124,8 +133,15 @@ class FitOptions:
     v_lo_m_s: float | None = None
     bounds: str | None = None
     isometric_velocity_m_s: float = DEFAULT_ISOMETRIC_VELOCITY
+    length_range: tuple | None = None
 
     def __post_init__(self):
+        if self.length_range is not None:
+            low, high = (float(v) for v in self.length_range)
+            if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
+                raise UsageError("length_range must be (low, high) with 0 < low < high in L/Lo, not "
+                                 f"{self.length_range}")
+            object.__setattr__(self, "length_range", (low, high))
         if self.law not in LAWS:
             raise UsageError(f"law must be one of {', '.join(LAWS)}, not {self.law!r}")
         for name in ("lo_m", "f0_n", "v_lo_m_s"):
