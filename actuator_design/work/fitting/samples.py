@@ -9,7 +9,7 @@ import numpy as np
 from actuator_design.errors import ValidationError
 
 
-def as_samples(names: tuple[str, ...], arrays: tuple, weights=None, *, source=None):
+def as_samples(names: tuple[str, ...], arrays: tuple, weights=None, *, source=None, check_finite: bool = True):
     """Convert sample arrays to 1-D float arrays of one length and check them.
 
     Parameters
@@ -22,6 +22,10 @@ def as_samples(names: tuple[str, ...], arrays: tuple, weights=None, *, source=No
         Non-negative finite weights, one per sample. None means all ones.
     source : str, optional
         The file the samples came from, named in errors.
+    check_finite : bool
+        Check the sample arrays for NaN/inf here (default). False leaves it to a caller whose own
+        pass over the data finds non-finite values (a NaN or inf makes the minimum or maximum
+        non-finite) and then calls :func:`check_finite_samples` for the message; weights are always checked.
 
     Returns
     -------
@@ -43,11 +47,8 @@ def as_samples(names: tuple[str, ...], arrays: tuple, weights=None, *, source=No
             array = array.reshape(-1) if array.ndim == 0 else array
             if array.ndim != 1:
                 raise ValidationError(f"{name} samples must be 1-D, got shape {array.shape}", source=source)
-        bad = ~np.isfinite(array)
-        if bad.any():
-            first = int(np.flatnonzero(bad)[0])
-            raise ValidationError(f"{name} has {int(bad.sum())} NaN/inf value(s), first at sample {first} "
-                                  f"({array[first]}); drop or repair those samples", source=source)
+        if check_finite:
+            check_finite_samples(name, array, source=source)
         out.append(array)
     sizes = {a.size for a in out}
     if len(sizes) != 1:
@@ -64,6 +65,15 @@ def as_samples(names: tuple[str, ...], arrays: tuple, weights=None, *, source=No
             raise ValidationError("all weights are zero; nothing to fit", source=source)
         weights = w
     return (*out, weights)
+
+
+def check_finite_samples(name: str, array: np.ndarray, *, source=None) -> None:
+    """Raise a ValidationError naming the count and first position of NaN/inf values in ``array``."""
+    bad = ~np.isfinite(array)
+    if bad.any():
+        first = int(np.flatnonzero(bad)[0])
+        raise ValidationError(f"{name} has {int(bad.sum())} NaN/inf value(s), first at sample {first} "
+                              f"({array[first]}); drop or repair those samples", source=source)
 
 
 def positive_or_none(value, name: str, source=None) -> float | None:

@@ -32,13 +32,15 @@ samples changes the sums only by floating-point rounding.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Iterable
 
 import numpy as np
 
 from actuator_design.errors import ValidationError
-from actuator_design.work.fitting.samples import as_samples
+from actuator_design.work.blas_threads import single_blas_thread
+from actuator_design.work.fitting.samples import as_samples, check_finite_samples
 
 #: Rows per block in the reduction: large enough for BLAS, small enough to stay in cache.
 BLOCK_ROWS = 1 << 16
@@ -166,59 +168,101 @@ def _moment_matrix(columns, weights) -> np.ndarray:
     return total
 
 
-#: Rows per block of the force-length power sums (scratch of a few blocks stays in L1/L2 cache).
+#: Rows per block of the fused force-length pass: the (D + 2)-row feature block stays in L2 cache.
+#: Tuned by measurement on 1e6-1e7 samples (8k-64k rows were within 10 %; 16k was fastest).
 POWER_BLOCK_ROWS = 1 << 14
 
+#: Samples drawn (evenly strided) to choose the provisional reference of a force-length reduction.
+REFERENCE_SAMPLES = 4096
 
-def _force_length_moments(length, force, weights, x_ref, x_scale, y_ref, y_scale) -> np.ndarray:
-    """``sum w z z^T`` for ``z = (1, t, ..., t^D, y)`` from power sums, one blocked pass.
 
-    The matrix is Hankel in its first ``D + 1`` rows and columns (entry ``(i, j)`` is ``sum w t^(i+j)``),
-    so it needs only ``sum w t^k`` (``k <= 2D``), ``sum w y t^k`` (``k <= D``) and ``sum w y^2``:
-    ``t = (L - x_ref) / x_scale`` and ``y = (F - y_ref) / y_scale`` are formed block by block in reused
-    scratch, never as full-length temporaries.
+@dataclass(frozen=True)
+class _Extremes:
+    """Smallest and largest values of two sample arrays seen by one pass."""
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+    def finite(self) -> bool:
+        """True when no NaN/inf was seen (either would make an extreme non-finite)."""
+        return bool(np.isfinite((self.x_min, self.x_max, self.y_min, self.y_max)).all())
+
+
+def _force_length_pass(length, force, weights, x_ref, x_scale, y_ref, y_scale):
+    """``sum w z z^T`` for ``z = (1, t, ..., t^D, y)`` and the extremes, in one fused blocked pass.
+
+    The matrix is Hankel in its first ``D + 1`` rows and columns (entry ``(i, j)`` is
+    ``sum w t^(i+j)``), so it needs only ``sum w t^k`` (``k <= 2D``), ``sum w y t^k`` (``k <= D``)
+    and ``sum w y^2``. Block by block, in reused scratch (no full-length temporary), the pass forms
+    the centred ``d = L - x_ref``, ``e = F - y_ref`` and the powers ``P = (1, d, ..., d^D)``, then
+    makes three matrix-vector products ``P w``, ``P (w d^D)``, ``P (w e)`` and one dot (a skinny
+    ``Z W Z^T`` product is several times slower in OpenBLAS). The scales are powers of two, so
+    scaling the finished sums by ``x_scale^-k`` gives the sums of ``t = d / x_scale`` exactly. The
+    extremes of the raw samples are taken on the same blocks while they are in cache.
     """
     degree = FORCE_LENGTH_DEGREE
     size = min(POWER_BLOCK_ROWS, length.size)
-    powers_buf = np.empty((degree + 1, size))       # rows t^1 .. t^D (row 0 unused), then scratch
-    y_buf, scratch_buf = np.empty(size), np.empty(size)
-    t_sums = np.zeros(2 * degree + 1)               # sum w t^k, k = 0 .. 2D
-    yt_sums = np.zeros(degree + 1)                  # sum w y t^k, k = 0 .. D
-    yy = 0.0
-    inv_x, inv_y = 1.0 / x_scale, 1.0 / y_scale
+    powers_buf, e_buf = np.empty((degree + 1, size)), np.empty(size)
+    powers_buf[0] = 1.0
+    wtop_buf, we_buf = (np.empty(size), np.empty(size)) if weights is not None else (None, None)
+    d_sums, ed_sums, ee = np.zeros(2 * degree + 1), np.zeros(degree + 1), 0.0
+    lo_x, hi_x, lo_y, hi_y = np.inf, -np.inf, np.inf, -np.inf
     for start in range(0, length.size, POWER_BLOCK_ROWS):
         stop = min(start + POWER_BLOCK_ROWS, length.size)
         m = stop - start
-        powers, y, scratch = powers_buf[1:, :m], y_buf[:m], scratch_buf[:m]
-        t = powers[0]
-        np.subtract(length[start:stop], x_ref, out=t)
-        np.multiply(t, inv_x, out=t)
-        np.subtract(force[start:stop], y_ref, out=y)
-        np.multiply(y, inv_y, out=y)
-        for k in range(1, degree):
-            np.multiply(powers[k - 1], t, out=powers[k])
+        L, F, powers, e = length[start:stop], force[start:stop], powers_buf[:, :m], e_buf[:m]
+        lo_x, hi_x = min(lo_x, L.min()), max(hi_x, L.max())
+        lo_y, hi_y = min(lo_y, F.min()), max(hi_y, F.max())
+        np.subtract(L, x_ref, out=powers[1])
+        for k in range(2, degree + 1):
+            np.multiply(powers[k - 1], powers[1], out=powers[k])
+        np.subtract(F, y_ref, out=e)
         if weights is None:
-            t_sums[0] += m
-            t_sums[1:degree + 1] += powers.sum(axis=1)
-            t_sums[degree + 1:] += powers @ powers[-1]
-            yt_sums[0] += y.sum()
-            yt_sums[1:] += powers @ y
-            yy += float(y @ y)
+            w, wtop, we = powers[0], powers[-1], e
         else:
             w = weights[start:stop]
-            t_sums[0] += w.sum()
-            t_sums[1:degree + 1] += powers @ w
-            t_sums[degree + 1:] += powers @ np.multiply(w, powers[-1], out=scratch)
-            wy = np.multiply(w, y, out=scratch)
-            yt_sums[0] += wy.sum()
-            yt_sums[1:] += powers @ wy
-            yy += float(wy @ y)
+            wtop = np.multiply(w, powers[-1], out=wtop_buf[:m])
+            we = np.multiply(w, e, out=we_buf[:m])
+        d_sums[:degree + 1] += powers @ w
+        d_sums[degree + 1:] += powers[1:] @ wtop
+        ed_sums += powers @ we
+        ee += float(we @ e)
+    scale_t = (1.0 / x_scale) ** np.arange(2 * degree + 1)          # exact: x_scale is a power of two
     index = np.arange(degree + 1)
     moments = np.empty((degree + 2, degree + 2))
-    moments[:degree + 1, :degree + 1] = t_sums[index[:, None] + index[None, :]]
-    moments[:degree + 1, -1] = moments[-1, :degree + 1] = yt_sums
-    moments[-1, -1] = yy
-    return moments
+    moments[:degree + 1, :degree + 1] = (d_sums * scale_t)[index[:, None] + index[None, :]]
+    moments[:degree + 1, -1] = moments[-1, :degree + 1] = ed_sums * scale_t[:degree + 1] / y_scale
+    moments[-1, -1] = ee / (y_scale * y_scale)
+    return moments, _Extremes(float(lo_x), float(hi_x), float(lo_y), float(hi_y))
+
+
+def _provisional_reference(length, force) -> tuple[float, float, float, float]:
+    """Reference and scale ``(x_ref, x_scale, y_ref, y_scale)`` from an evenly strided subsample.
+
+    The scales are the powers of two nearest the half spreads (:func:`_power_of_two`).
+    """
+    step = max(1, length.size // REFERENCE_SAMPLES)
+    L, F = length[::step], force[::step]
+    x_ref, y_ref = float(L.mean()), float(F.mean())
+    return (x_ref, _power_of_two(_scale_of(float(L.min()), float(L.max()), x_ref)),
+            y_ref, _power_of_two(_scale_of(float(F.min()), float(F.max()), y_ref)))
+
+
+def _power_of_two(scale: float) -> float:
+    """The power of two nearest ``scale`` (within a factor sqrt 2); non-finite values pass through."""
+    if not math.isfinite(scale) or scale <= 0:
+        return scale
+    return math.ldexp(1.0, round(math.log2(scale)))
+
+
+def _well_conditioned(ref: float, scale: float, low: float, high: float) -> bool:
+    """True when ``ref, scale`` map ``[low, high]`` into about ``[-3, 3]`` with a spread near 2."""
+    half = 0.5 * (high - low)
+    if half <= 0:
+        return True
+    return 0.5 * half <= scale <= 2.0 * half and abs(0.5 * (low + high) - ref) <= half
 
 
 class _ForceVelocityColumns:
@@ -272,20 +316,33 @@ def reduce_force_length(length, force, weights=None, *, reference: SufficientSta
     SufficientStats
         ``kind="force_length"``.
     """
-    length, force, weights = as_samples(("length", "force"), (length, force), weights, source=source)
+    length, force, weights = as_samples(("length", "force"), (length, force), weights, source=source,
+                                        check_finite=False)
     (length, force), weights, n, sum_w = _active((length, force), weights)
     if n == 0:
         raise ValidationError("no force-length samples to fit", source=source)
-    x_min, x_max, y_min, y_max = float(length.min()), float(length.max()), float(force.min()), float(force.max())
-    if reference is None:
-        x_ref = float(np.mean(length))
-        y_ref = float(np.mean(force))
-        x_scale, y_scale = _scale_of(x_min, x_max, x_ref), _scale_of(y_min, y_max, y_ref)
-    else:
-        x_ref, x_scale, y_ref, y_scale = reference.x_ref, reference.x_scale, reference.y_ref, reference.y_scale
-    moments = _force_length_moments(length, force, weights, x_ref, x_scale, y_ref, y_scale)
-    return SufficientStats("force_length", moments, n, sum_w, x_ref, x_scale, y_ref, y_scale,
-                           x_min, x_max, y_min, y_max)
+    with single_blas_thread(n), np.errstate(invalid="ignore", over="ignore"):
+        if reference is not None:
+            ref = (reference.x_ref, reference.x_scale, reference.y_ref, reference.y_scale)
+            moments, ext = _force_length_pass(length, force, weights, *ref)
+        else:
+            ref = _provisional_reference(length, force)
+            moments, ext = _force_length_pass(length, force, weights, *ref)
+            if ext.finite() and not (_well_conditioned(ref[0], ref[1], ext.x_min, ext.x_max)
+                                     and _well_conditioned(ref[2], ref[3], ext.y_min, ext.y_max)):
+                ref = _exact_reference(length, force, ext)     # a subsample that misrepresents the data
+                moments, ext = _force_length_pass(length, force, weights, *ref)
+    if not ext.finite():
+        for name, values in (("length", length), ("force", force)):
+            check_finite_samples(name, values, source=source)
+    return SufficientStats("force_length", moments, n, sum_w, *ref, ext.x_min, ext.x_max, ext.y_min, ext.y_max)
+
+
+def _exact_reference(length, force, ext: _Extremes) -> tuple[float, float, float, float]:
+    """Reference at the means and scale at the half spreads of all samples."""
+    x_ref, y_ref = float(np.mean(length)), float(np.mean(force))
+    return (x_ref, _power_of_two(_scale_of(ext.x_min, ext.x_max, x_ref)),
+            y_ref, _power_of_two(_scale_of(ext.y_min, ext.y_max, y_ref)))
 
 
 def reduce_force_velocity(velocity, force, weights=None, *, reference: SufficientStats | None = None,
