@@ -35,19 +35,45 @@ def force_length_floor(length: np.ndarray, force: np.ndarray) -> np.ndarray:
 
 
 def force_velocity_floor(velocity: np.ndarray, force: np.ndarray) -> np.ndarray:
-    """Blocked moment matrix of ``(1, v, f, f v)`` for the algebraic Hill fit, shape (4, 4)."""
+    """Blocked sums for the moment matrix of ``(1, v, f, f v)`` (algebraic Hill fit); the 8 sums."""
     size = min(FLOOR_BLOCK_ROWS, velocity.size)
-    z_buf = np.empty((4, size))
-    total = np.zeros((4, 4))
+    p_buf = np.empty(size)
+    sums = np.zeros(8)
     for start in range(0, velocity.size, FLOOR_BLOCK_ROWS):
         stop = min(start + FLOOR_BLOCK_ROWS, velocity.size)
-        z = z_buf[:, :stop - start]
-        z[0] = 1.0
-        z[1] = velocity[start:stop]
-        z[2] = force[start:stop]
-        np.multiply(z[1], z[2], out=z[3])
-        total += z @ z.T
-    return total
+        v, f, p = velocity[start:stop], force[start:stop], p_buf[:stop - start]
+        np.multiply(v, f, out=p)
+        sums += (v.sum(), v @ v, f.sum(), p.sum(), p @ v, f @ f, p @ f, p @ p)
+    return sums
+
+
+def force_velocity_binned_floor(velocity: np.ndarray, force: np.ndarray, n_bins: int = 4096) -> np.ndarray:
+    """:func:`force_velocity_floor` plus the six per-bin sums of the binned Hill refinement.
+
+    The bins are those of :mod:`actuator_design.work.fitting.sufficient_stats` (``rint`` of the
+    velocity in bin widths, offset ``u`` in ``[-1/2, 1/2]``, ``sum u^j`` and ``sum f u^j`` per bin,
+    ``j <= 2``; concentric samples, ``V >= 0``): six scatter-adds per sample that no reference can
+    avoid if it keeps those bins.
+    """
+    per_scale = n_bins / float(np.abs(velocity).max())
+    rows = np.zeros((6, n_bins + 1))
+    size = min(FLOOR_BLOCK_ROWS, velocity.size)
+    s_buf, u_buf, a_buf, i_buf = np.empty(size), np.empty(size), np.empty(size), np.empty(size, np.intp)
+    for start in range(0, velocity.size, FLOOR_BLOCK_ROWS):
+        stop = min(start + FLOOR_BLOCK_ROWS, velocity.size)
+        m = stop - start
+        s, u, a, index, f = s_buf[:m], u_buf[:m], a_buf[:m], i_buf[:m], force[start:stop]
+        np.multiply(velocity[start:stop], per_scale, out=s)
+        np.rint(s, out=u)
+        np.copyto(index, u, casting="unsafe")
+        np.subtract(s, u, out=u)
+        rows[0] += np.bincount(index, minlength=n_bins + 1)
+        rows[1] += np.bincount(index, u, minlength=n_bins + 1)
+        rows[2] += np.bincount(index, np.multiply(u, u, out=a), minlength=n_bins + 1)
+        rows[3] += np.bincount(index, f, minlength=n_bins + 1)
+        rows[4] += np.bincount(index, np.multiply(f, u, out=a), minlength=n_bins + 1)
+        rows[5] += np.bincount(index, np.multiply(a, u, out=a), minlength=n_bins + 1)
+    return np.concatenate([force_velocity_floor(velocity, force), rows.ravel()])
 
 
 def single_dot(x: np.ndarray, y: np.ndarray) -> float:

@@ -24,6 +24,7 @@ import numpy as np
 
 from actuator_design.domain.fit_result import ActiveBound, FitQuality, ForceLengthFit
 from actuator_design.errors import FitError, ValidationError
+from actuator_design.work.blas_threads import single_blas_thread
 from actuator_design.work.fitting.bounds import FORCE_LENGTH_PARAMS, resolve_bounds
 from actuator_design.work.fitting.dpp import cholesky_factor, solve_constrained_lsq
 from actuator_design.work.fitting.quality import lack_of_fit_warning, propagate_covariance, t_intervals
@@ -73,7 +74,8 @@ def fit_force_length(length, force, *, lo=None, f0=None, bounds=None, weights=No
         Data not concave with Lo unknown, bounds that cannot be met, solver failure.
     """
     stats = reduce_force_length(length, force, weights, source=source)
-    return solve_force_length(stats, lo=lo, f0=f0, bounds=bounds, activation=activation, source=source)
+    with single_blas_thread(stats.n):
+        return solve_force_length(stats, lo=lo, f0=f0, bounds=bounds, activation=activation, source=source)
 
 
 def _check_design(stats: SufficientStats, source) -> None:

@@ -43,16 +43,18 @@ from actuator_design.domain.fit_result import (
 )
 from actuator_design.errors import FitError, ValidationError
 from actuator_design.models.force_velocity import DEFAULT_SLOPE_RATIO, eccentric_force
+from actuator_design.work.blas_threads import single_blas_thread
 from actuator_design.work.fitting.bounds import FORCE_VELOCITY_PARAMS, ResolvedBounds, resolve_bounds
 from actuator_design.work.fitting.box_gauss_newton import BoxResult, minimize_box_least_squares
 from actuator_design.work.fitting.dpp import cholesky_factor, solve_constrained_lsq
 from actuator_design.work.fitting.hill_residual import BinnedResidual, SampleResidual
 from actuator_design.work.fitting.quality import propagate_covariance, runs_warning, t_intervals, t_quantile_975
-from actuator_design.work.fitting.samples import as_samples, positive_or_none
+from actuator_design.work.fitting.samples import as_samples, check_finite_samples, positive_or_none
 from actuator_design.work.fitting.sufficient_stats import (
     VELOCITY_BINS,
     SufficientStats,
     reduce_force_velocity_checked,
+    sample_extremes,
 )
 
 LEAST_SQUARES_TOL = 1e-12
@@ -459,21 +461,28 @@ def fit_force_velocity(velocity, force, *, f0=None, v_lo=None, bounds=None, weig
     FitError
         Bounds that cannot be met, solver failure, no convergence.
     """
-    V, F, w = as_samples(("velocity", "force"), (velocity, force), weights, source=source)
+    V, F, w = as_samples(("velocity", "force"), (velocity, force), weights, source=source, check_finite=False)
     f0 = positive_or_none(f0, "f0", source)
     v_lo = positive_or_none(v_lo, "v_lo", source)
     box = _effective_box(resolve_bounds(bounds, FORCE_VELOCITY_PARAMS), v_lo)
-    all_concentric = w is None and V.size > 0 and float(V.min()) >= 0
+    extremes = sample_extremes(V, F) if V.size else None
+    if extremes is not None and not extremes.finite():
+        for name, values in (("velocity", V), ("force", F)):
+            check_finite_samples(name, values, source=source)
+    all_concentric = w is None and extremes is not None and extremes.x_min >= 0
     if all_concentric:
         Vc, Fc, wc = V, F, None
     else:
+        extremes = None
         concentric = V >= 0 if w is None else (V >= 0) & (w > 0)
         Vc, Fc = V[concentric], F[concentric]
         wc = None if w is None else w[concentric]
     if Vc.size == 0:
         raise ValidationError("no shortening (V >= 0) samples; Hill's law needs concentric data", source=source)
-    stats = reduce_force_velocity_checked(Vc, Fc, wc, bins=Vc.size > EXACT_REFINEMENT_SAMPLES, source=source)
-    fit = _fit_concentric(stats, (Vc, Fc, wc), f0, v_lo, box, refine, activation, source)
+    with single_blas_thread(Vc.size):
+        stats = reduce_force_velocity_checked(Vc, Fc, wc, bins=Vc.size > EXACT_REFINEMENT_SAMPLES,
+                                              extremes=extremes, source=source)
+        fit = _fit_concentric(stats, (Vc, Fc, wc), f0, v_lo, box, refine, activation, source)
     if all_concentric:
         return fit
     ecc = (V < 0) if w is None else (V < 0) & (w > 0)

@@ -2,7 +2,7 @@
 
 Both laws are fitted by linear least squares in a handful of unknowns, so the data enter only through
 the weighted moment matrix ``M = sum_i w_i z_i z_i^T`` of a short feature vector ``z_i`` whose last
-entry is the target (DESIGN.md, "Fitting, fast"). The reduction is one O(n) pass; chunks reduce
+entry is the target. The reduction is one O(n) pass; chunks reduce
 separately and add (:meth:`SufficientStats.merge`), so files larger than memory stream through.
 
 Conditioning
@@ -12,7 +12,17 @@ Features are centred and scaled before the moments are formed: lengths as
 forces as ``V / v_scale`` and ``F / f_scale`` (force-velocity). The reference and scale come from the
 first chunk (the whole array when not chunked), so data given in metres or micrometres, newtons or
 meganewtons give the same normalized parameters. Every later chunk uses the first chunk's
-reference, which keeps merging exact.
+reference, which keeps merging exact. Force-length references are the means of an evenly strided
+subsample of 4096 samples and its half spreads rounded to powers of two (so the fused pass needs no
+earlier pass over the data); when the finished pass shows the subsample misrepresented the data (a
+centre off by more than the half spread, or a scale off by more than a factor 2) the pass is redone
+with the exact means.
+
+Cost
+----
+Each law is reduced in one fused, blocked pass (the force-velocity reduction first takes the
+extremes that fix its bin grid in a cheap blocked pass of its own): NaN/inf samples are found from
+the extremes, never by a separate check, and BLAS runs on one thread (:mod:`..blas_threads`).
 
 Velocity bins
 -------------
@@ -177,7 +187,7 @@ REFERENCE_SAMPLES = 4096
 
 
 @dataclass(frozen=True)
-class _Extremes:
+class Extremes:
     """Smallest and largest values of two sample arrays seen by one pass."""
 
     x_min: float
@@ -188,6 +198,16 @@ class _Extremes:
     def finite(self) -> bool:
         """True when no NaN/inf was seen (either would make an extreme non-finite)."""
         return bool(np.isfinite((self.x_min, self.x_max, self.y_min, self.y_max)).all())
+
+
+def sample_extremes(x: np.ndarray, y: np.ndarray) -> Extremes:
+    """Smallest and largest values of two equally long sample arrays, one blocked pass over both."""
+    lo_x, hi_x, lo_y, hi_y = np.inf, -np.inf, np.inf, -np.inf
+    for start in range(0, x.size, BLOCK_ROWS):
+        X, Y = x[start:start + BLOCK_ROWS], y[start:start + BLOCK_ROWS]
+        lo_x, hi_x = np.minimum(lo_x, X.min()), np.maximum(hi_x, X.max())   # NaN propagates
+        lo_y, hi_y = np.minimum(lo_y, Y.min()), np.maximum(hi_y, Y.max())
+    return Extremes(float(lo_x), float(hi_x), float(lo_y), float(hi_y))
 
 
 def _force_length_pass(length, force, weights, x_ref, x_scale, y_ref, y_scale):
@@ -213,8 +233,8 @@ def _force_length_pass(length, force, weights, x_ref, x_scale, y_ref, y_scale):
         stop = min(start + POWER_BLOCK_ROWS, length.size)
         m = stop - start
         L, F, powers, e = length[start:stop], force[start:stop], powers_buf[:, :m], e_buf[:m]
-        lo_x, hi_x = min(lo_x, L.min()), max(hi_x, L.max())
-        lo_y, hi_y = min(lo_y, F.min()), max(hi_y, F.max())
+        lo_x, hi_x = np.minimum(lo_x, L.min()), np.maximum(hi_x, L.max())   # NaN propagates
+        lo_y, hi_y = np.minimum(lo_y, F.min()), np.maximum(hi_y, F.max())
         np.subtract(L, x_ref, out=powers[1])
         for k in range(2, degree + 1):
             np.multiply(powers[k - 1], powers[1], out=powers[k])
@@ -235,7 +255,7 @@ def _force_length_pass(length, force, weights, x_ref, x_scale, y_ref, y_scale):
     moments[:degree + 1, :degree + 1] = (d_sums * scale_t)[index[:, None] + index[None, :]]
     moments[:degree + 1, -1] = moments[-1, :degree + 1] = ed_sums * scale_t[:degree + 1] / y_scale
     moments[-1, -1] = ee / (y_scale * y_scale)
-    return moments, _Extremes(float(lo_x), float(hi_x), float(lo_y), float(hi_y))
+    return moments, Extremes(float(lo_x), float(hi_x), float(lo_y), float(hi_y))
 
 
 def _provisional_reference(length, force) -> tuple[float, float, float, float]:
@@ -338,7 +358,7 @@ def reduce_force_length(length, force, weights=None, *, reference: SufficientSta
     return SufficientStats("force_length", moments, n, sum_w, *ref, ext.x_min, ext.x_max, ext.y_min, ext.y_max)
 
 
-def _exact_reference(length, force, ext: _Extremes) -> tuple[float, float, float, float]:
+def _exact_reference(length, force, ext: Extremes) -> tuple[float, float, float, float]:
     """Reference at the means and scale at the half spreads of all samples."""
     x_ref, y_ref = float(np.mean(length)), float(np.mean(force))
     return (x_ref, _power_of_two(_scale_of(ext.x_min, ext.x_max, x_ref)),
@@ -350,7 +370,7 @@ def reduce_force_velocity(velocity, force, weights=None, *, reference: Sufficien
     """Reduce force-velocity samples to :class:`SufficientStats` for the algebraic Hill fit.
 
     The features are ``1, v, f`` and the target ``f v`` with ``v = V/v_scale`` and ``f = F/f_scale``:
-    the moments of eq (2) rearranged as ``F V = c - b F - a V`` (DESIGN.md, "Fitting, convexly").
+    the moments of eq (2) rearranged as ``F V = c - b F - a V``.
     With ``bins`` the same pass keeps the :class:`VelocityBins` the force-residual refinement of
     large data sets is evaluated on (module doc).
 
@@ -371,31 +391,40 @@ def reduce_force_velocity(velocity, force, weights=None, *, reference: Sufficien
     SufficientStats
         ``kind="force_velocity"``.
     """
-    velocity, force, weights = as_samples(("velocity", "force"), (velocity, force), weights, source=source)
+    velocity, force, weights = as_samples(("velocity", "force"), (velocity, force), weights, source=source,
+                                          check_finite=False)
     return reduce_force_velocity_checked(velocity, force, weights, reference=reference, bins=bins, source=source)
 
 
 def reduce_force_velocity_checked(velocity: np.ndarray, force: np.ndarray, weights: np.ndarray | None, *,
                                   reference: SufficientStats | None = None, bins: bool = True,
-                                  source=None) -> SufficientStats:
-    """:func:`reduce_force_velocity` on arrays already validated by :func:`as_samples`."""
+                                  extremes: Extremes | None = None, source=None) -> SufficientStats:
+    """:func:`reduce_force_velocity` on float arrays of one length from :func:`as_samples`.
+
+    NaN/inf samples are found here (they make the extremes non-finite). ``extremes`` are those of
+    ``velocity`` and ``force`` when the caller already has them (unweighted samples only).
+    """
     (velocity, force), weights, n, sum_w = _active((velocity, force), weights)
     if n == 0:
         raise ValidationError("no force-velocity samples to fit", source=source)
-    x_min, x_max = float(velocity.min()), float(velocity.max())
-    y_min, y_max = float(force.min()), float(force.max())
-    if reference is None:
-        v_scale = max(-x_min, x_max) or 1.0
-        f_scale = max(-y_min, y_max) or 1.0
-    else:
-        v_scale, f_scale = reference.x_scale, reference.y_scale
-    if bins:
-        moments, velocity_bins = _binned_moments(velocity, force, weights, v_scale, f_scale, x_min, x_max)
-    else:
-        moments = _moment_matrix(_ForceVelocityColumns(velocity / v_scale, force / f_scale), weights)
-        velocity_bins = None
+    with single_blas_thread(n):
+        ext = extremes if extremes is not None and weights is None else sample_extremes(velocity, force)
+        if not ext.finite():
+            for name, values in (("velocity", velocity), ("force", force)):
+                check_finite_samples(name, values, source=source)
+        if reference is None:
+            v_scale = max(-ext.x_min, ext.x_max) or 1.0
+            f_scale = max(-ext.y_min, ext.y_max) or 1.0
+        else:
+            v_scale, f_scale = reference.x_scale, reference.y_scale
+        if bins:
+            moments, velocity_bins = _binned_moments(velocity, force, weights, v_scale, f_scale,
+                                                     ext.x_min, ext.x_max)
+        else:
+            moments = _moment_matrix(_ForceVelocityColumns(velocity / v_scale, force / f_scale), weights)
+            velocity_bins = None
     return SufficientStats("force_velocity", moments, n, sum_w, 0.0, v_scale, 0.0, f_scale,
-                           x_min, x_max, y_min, y_max, velocity_bins)
+                           ext.x_min, ext.x_max, ext.y_min, ext.y_max, velocity_bins)
 
 
 def _binned_moments(velocity, force, weights, v_scale, f_scale, x_min, x_max):
@@ -410,7 +439,7 @@ def _binned_moments(velocity, force, weights, v_scale, f_scale, x_min, x_max):
     rows = np.zeros((6, n_bins))
     ff_moments = np.zeros(3)                   # sum w F^2 s^j, j = 0, 1, 2
     size = min(BLOCK_ROWS, velocity.size)
-    # scratch reused by every block: no allocation per block (DESIGN.md, "Fitting, fast")
+    # scratch reused by every block: no allocation per block
     s_buf, k_buf, u_buf, a_buf, b_buf = (np.empty(size) for _ in range(5))
     index_buf = np.empty(size, dtype=np.intp)
     for start in range(0, velocity.size, BLOCK_ROWS):
@@ -433,7 +462,10 @@ def _binned_moments(velocity, force, weights, v_scale, f_scale, x_min, x_max):
             add(1, u)
             add(2, np.multiply(u, u, out=a))
             add(3, F)
-            wf = F
+            add(4, np.multiply(F, u, out=a))
+            add(5, np.multiply(a, u, out=a))
+            q = np.multiply(F, s, out=a)
+            ff_moments += (F @ F, q @ F, q @ q)
         else:
             w = weights[start:stop]
             add(0, w)
@@ -441,13 +473,10 @@ def _binned_moments(velocity, force, weights, v_scale, f_scale, x_min, x_max):
             add(2, np.multiply(a, u, out=a))
             wf = np.multiply(w, F, out=b)
             add(3, wf)
-        add(4, np.multiply(wf, u, out=a))
-        add(5, np.multiply(a, u, out=a))
-        wff = np.multiply(wf, F, out=a)
-        ff_moments[0] += wff.sum()
-        wffs = np.multiply(wff, s, out=a)
-        ff_moments[1] += wffs.sum()
-        ff_moments[2] += wffs @ s
+            add(4, np.multiply(wf, u, out=a))
+            add(5, np.multiply(a, u, out=a))
+            q = np.multiply(wf, s, out=a)
+            ff_moments += (wf @ F, q @ F, q @ np.multiply(F, s, out=b))
     h = 1.0 / VELOCITY_BINS
     rows[3:] /= f_scale
     velocity_bins = VelocityBins(first, h, rows)
