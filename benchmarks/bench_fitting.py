@@ -2,8 +2,12 @@
 
 Cases
 -----
+Every fit is measured against its physical floor (:mod:`benchmarks.floors`, on one BLAS thread): the
+blocked numpy sums its least-squares fit needs, and a single ``np.dot`` over the two columns. The
+Hill fit is also measured against the blocked floor that keeps the same velocity bins.
+
 - Bounded force-length fit (eq 1, Klute eq 3 bounds active on k2) at n samples: the one-pass
-  reduction alone (the limit), our full fit, naive cvxpy over the full n-row residual (n <= 1e5),
+  reduction alone, our full fit, naive cvxpy over the full n-row residual (n <= 1e5),
   scipy ``lsq_linear`` on the full design matrix.
 - Bounded Hill fit (eq 2): the reduction alone, our full fit (algebraic QP + refinement to the force
   residual), naive cvxpy over the full algebraic residual (n <= 1e5), scipy ``curve_fit`` and lmfit on
@@ -15,6 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from threadpoolctl import threadpool_limits
+
+from benchmarks import floors
 from benchmarks.harness import Measurement, time_call
 
 LO_M, FLO_N, VLO_M_S = 0.20, 300.0, 0.5
@@ -99,8 +106,19 @@ def _lmfit_hill(velocity, force):
     return lmfit.minimize(residual, params, method="least_squares")
 
 
+def _floor_rows(out, case, n, reps, x, y, blocked) -> float:
+    """Time the blocked floor and the single dot on one BLAS thread; returns the blocked floor [s]."""
+    with threadpool_limits(1):
+        floor, r = time_call(lambda: blocked(x, y), repeats=reps)
+        dot, r_dot = time_call(lambda: floors.single_dot(x, y), repeats=reps)
+    out.append(Measurement(case, "blocked floor (numpy sums, 32k-row blocks)", n, floor, r))
+    out.append(Measurement(case, "single np.dot over both columns", n, dot, r_dot, ratio_to="blocked floor",
+                           ratio=dot / floor))
+    return floor
+
+
 def run(sizes, *, repeats: int, naive_max: int, alt_max: int, small_fits: int) -> list[Measurement]:
-    """Run the fit cases; returns the measurements with ratios to the reduction alone."""
+    """Run the fit cases; returns the measurements with ratios to the blocked floor."""
     from actuator_design.domain.envelope import get_envelope
     from actuator_design.work.fitting import (
         fit_force_length, fit_force_velocity, reduce_force_length, reduce_force_velocity,
@@ -112,52 +130,62 @@ def run(sizes, *, repeats: int, naive_max: int, alt_max: int, small_fits: int) -
     for n in sizes:
         reps = repeats if n <= 1_000_000 else max(1, repeats // 2)
         length, force = force_length_data(n, rng)
+        floor = _floor_rows(out, "force-length fit", n, reps, length, force, floors.force_length_floor)
         limit, r = time_call(lambda: reduce_force_length(length, force), repeats=reps)
-        out.append(Measurement("force-length fit", "one-pass reduction (limit)", n, limit, r))
+        out.append(Measurement("force-length fit", "one-pass reduction", n, limit, r, ratio_to="blocked floor",
+                               ratio=limit / floor))
         t, r = time_call(lambda: fit_force_length(length, force, lo=LO_M, f0=FLO_N, bounds="klute2002"),
                          repeats=reps)
-        out.append(Measurement("force-length fit", "actuator_design fit", n, t, r, ratio_to="reduction",
-                               ratio=t / limit, note="target <= 1.2x at n >= 1e6"))
+        out.append(Measurement("force-length fit", "actuator_design fit", n, t, r, ratio_to="blocked floor",
+                               ratio=t / floor, note=f"{t / limit:.2f}x the reduction; target <= 2x floor "
+                                                     "at n >= 1e6"))
         ours = t
         if n <= naive_max:
             t, r = time_call(lambda: _naive_cvxpy_force_length(length, force, LO_M, bounds),
                              repeats=max(1, reps // 2), warmup=0)
             out.append(Measurement("force-length fit", "naive cvxpy, full residual", n, t, r,
-                                   ratio_to="reduction", ratio=t / limit,
+                                   ratio_to="blocked floor", ratio=t / floor,
                                    note=f"{t / ours:.0f}x slower than ours"))
         if n <= alt_max:
             t, r = time_call(lambda: _lsq_linear_force_length(length, force, LO_M, bounds), repeats=reps)
             out.append(Measurement("force-length fit", "scipy lsq_linear, full data", n, t, r,
-                                   ratio_to="reduction", ratio=t / limit,
+                                   ratio_to="blocked floor", ratio=t / floor,
                                    note=f"{t / ours:.1f}x ours"))
         del length, force
 
         velocity, force = force_velocity_data(n, rng)
+        floor = _floor_rows(out, "Hill fit", n, reps, velocity, force, floors.force_velocity_floor)
+        with threadpool_limits(1):
+            binned, r = time_call(lambda: floors.force_velocity_binned_floor(velocity, force), repeats=reps)
+        out.append(Measurement("Hill fit", "blocked floor with the velocity bins", n, binned, r,
+                               ratio_to="blocked floor", ratio=binned / floor))
         limit, r = time_call(lambda: reduce_force_velocity(velocity, force), repeats=reps)
-        out.append(Measurement("Hill fit", "one-pass reduction (limit)", n, limit, r))
+        out.append(Measurement("Hill fit", "one-pass reduction (with bins)", n, limit, r, ratio_to="blocked floor",
+                               ratio=limit / floor, note=f"{limit / binned:.2f}x the binned floor"))
         t, r = time_call(lambda: fit_force_velocity(velocity, force, f0=FLO_N, v_lo=VLO_M_S,
                                                     bounds="klute2002"), repeats=reps)
         out.append(Measurement("Hill fit", "actuator_design fit (QP + force refinement)", n, t, r,
-                               ratio_to="reduction", ratio=t / limit, note="target <= 1.2x at n >= 1e6"))
+                               ratio_to="blocked floor", ratio=t / floor,
+                               note=f"{t / binned:.2f}x the binned floor; target <= 2x floor at n >= 1e6"))
         ours = t
         t, r = time_call(lambda: fit_force_velocity(velocity, force, f0=FLO_N, v_lo=VLO_M_S,
                                                     bounds="klute2002", refine=False), repeats=reps)
         out.append(Measurement("Hill fit", "actuator_design fit (algebraic QP only)", n, t, r,
-                               ratio_to="reduction", ratio=t / limit))
+                               ratio_to="blocked floor", ratio=t / floor))
         if n <= naive_max:
             t, r = time_call(lambda: _naive_cvxpy_hill(velocity, force, bounds), repeats=max(1, reps // 2),
                              warmup=0)
             out.append(Measurement("Hill fit", "naive cvxpy, full algebraic residual", n, t, r,
-                                   ratio_to="reduction", ratio=t / limit,
+                                   ratio_to="blocked floor", ratio=t / floor,
                                    note=f"{t / ours:.0f}x slower than ours"))
         if n <= alt_max:
             t, r = time_call(lambda: _curve_fit_hill(velocity, force), repeats=reps)
             out.append(Measurement("Hill fit", "scipy curve_fit, force residual", n, t, r,
-                                   ratio_to="reduction", ratio=t / limit,
+                                   ratio_to="blocked floor", ratio=t / floor,
                                    note=f"{t / ours:.1f}x ours (target >= 50x at 1e6)"))
             t, r = time_call(lambda: _lmfit_hill(velocity, force), repeats=max(1, reps // 2))
-            out.append(Measurement("Hill fit", "lmfit, force residual", n, t, r, ratio_to="reduction",
-                                   ratio=t / limit, note=f"{t / ours:.1f}x ours"))
+            out.append(Measurement("Hill fit", "lmfit, force residual", n, t, r, ratio_to="blocked floor",
+                                   ratio=t / floor, note=f"{t / ours:.1f}x ours"))
         del velocity, force
 
     # Per-fit overhead of many small fits (1000 samples each), DPP problem reused.
