@@ -7,6 +7,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from actuator_design.cli.main import main
@@ -106,3 +107,18 @@ def test_help_imports_no_heavy_module():
             "if m in sys.modules]; print(rc, heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip().splitlines()[-1] == "0 []"
+
+
+def test_force_length_fit_of_a_tidy_table_imports_no_scipy(tmp_path):
+    rng = np.random.default_rng(11)
+    l = rng.uniform(0.7, 1.2, 2000)
+    force = 300.0 * ((-6.79 * l + 14.69) * l - 6.88) + 3.0 * rng.standard_normal(l.size)
+    path = tmp_path / "isometric.csv"
+    np.savetxt(path, np.column_stack([l * 200.0, force]), delimiter=",", fmt="%.6f",
+               header="length [mm],force [N]", comments="")
+    code = ("import sys; from actuator_design.cli.main import main; "
+            f"rc = main(['fit', {str(path)!r}, '--law', 'force-length', '--lo', '200', '--bounds', 'klute2002', "
+            "'--json']); print(rc, sorted({m.split('.')[0] for m in sys.modules if m.startswith('scipy')}))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.strip().splitlines()[-1] == "0 []"

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 #: Savitzky–Golay window [s] used for smoothing and derivatives (odd sample count enforced).
 SMOOTHING_S = 0.021
@@ -30,6 +29,8 @@ def smooth(values: np.ndarray, rate_hz: float, span_s: float = SMOOTHING_S) -> n
     w = savgol_window(len(values), rate_hz, span_s)
     if w < 5:
         return np.asarray(values, dtype=float)
+    from scipy.signal import savgol_filter  # deferred: scipy.signal costs ~0.5 s to import
+
     return savgol_filter(values, w, 3)
 
 
@@ -38,6 +39,8 @@ def derivative(values: np.ndarray, rate_hz: float, span_s: float = SMOOTHING_S) 
     w = savgol_window(len(values), rate_hz, span_s)
     if w < 5:
         return np.gradient(values) * rate_hz
+    from scipy.signal import savgol_filter
+
     return savgol_filter(values, w, 3, deriv=1, delta=1.0 / rate_hz)
 
 

@@ -57,8 +57,9 @@ def propagate_covariance(func, x: np.ndarray, cov: np.ndarray) -> np.ndarray:
     return J @ cov @ J.T
 
 
-#: From this many degrees of freedom on, the t quantile comes from its asymptotic series (below).
-T_SERIES_MIN_DOF = 10_000
+#: From this many degrees of freedom on, the t quantile comes from its asymptotic series (below):
+#: there it agrees with ``scipy.special.stdtrit`` to 6e-16 relative (1e-16 from 2000 on).
+T_SERIES_MIN_DOF = 1_000
 
 
 @lru_cache(maxsize=256)
@@ -67,8 +68,8 @@ def t_quantile_975(dof: int) -> float:
 
     Below :data:`T_SERIES_MIN_DOF` it is ``scipy.special.stdtrit`` (what ``scipy.stats.t.ppf``
     evaluates); from there on the Cornish-Fisher series in ``1/dof`` about the normal quantile
-    ``x`` (Abramowitz & Stegun 26.7.5, four terms), whose first omitted term is below
-    ``1e-18`` relative there, so large fits need no scipy import (it costs a few hundred ms).
+    ``x`` (Abramowitz & Stegun 26.7.5, four terms), equal to it to rounding there, so fits of
+    a thousand samples or more need no scipy import (it costs a few hundred ms).
     """
     if dof >= T_SERIES_MIN_DOF:
         return _t_quantile_series(0.975, dof)
@@ -128,13 +129,25 @@ def lack_of_fit_warning(rss_model: float, rss_rich: float, sst: float, n: int, p
         return None
     rss_rich = max(rss_rich, EXACT_FIT_FRACTION * sst * 1e-6)
     f_stat = (gain / (p_rich - p_model)) / (rss_rich / dof_rich)
-    from scipy import special  # only here: the early returns above need no scipy import
-
-    p_value = float(special.fdtrc(p_rich - p_model, dof_rich, f_stat))     # = scipy.stats.f.sf
+    p_value = f_survival(p_rich - p_model, dof_rich, f_stat)
     if p_value >= SIGNIFICANCE:
         return None
     return (f"residuals are systematic: a {richer} explains {100 * gain / rss_model:.0f}% of the residual "
             f"sum of squares (F = {f_stat:.3g}, p = {p_value:.2g}); {law} does not describe this curve's shape")
+
+
+def f_survival(dof_num: int, dof_den: int, f_stat: float) -> float:
+    """``P(F > f_stat)`` for Fisher's F on ``(dof_num, dof_den)`` degrees of freedom.
+
+    Two numerator degrees of freedom (the force-length lack-of-fit test) have the closed form
+    ``(1 + 2 f / d)^(-d / 2)`` (Abramowitz & Stegun 26.6.4 with ``nu_1 = 2``), which needs no scipy
+    import; other cases use ``scipy.special.fdtrc`` (what ``scipy.stats.f.sf`` evaluates).
+    """
+    if dof_num == 2:
+        return math.exp(-0.5 * dof_den * math.log1p(2.0 * f_stat / dof_den))
+    from scipy import special  # only here: the closed form above needs no scipy import
+
+    return float(special.fdtrc(dof_num, dof_den, f_stat))
 
 
 def runs_test(residuals_in_order: np.ndarray) -> tuple[int, float, float]:
