@@ -1,4 +1,4 @@
-"""Command-line benchmarks: start-up, `fit` end to end against the bare read, `demo` wall time."""
+"""Command-line benchmarks: `fit` end to end against the bare read, `demo` wall time (start-up: bench_imports)."""
 
 from __future__ import annotations
 
@@ -52,12 +52,6 @@ def run(*, rows: int, repeats: int, demo: bool = True) -> list[Measurement]:
     """Run the CLI cases; ``rows`` is the size of the end-to-end file."""
     out: list[Measurement] = []
     env = dict(os.environ)
-    t, r, rss, _ = run_child(python_cmd("-c", "pass"), repeats=max(repeats, 5), env=env)
-    out.append(Measurement("start-up", "bare python -c pass", None, t, r))
-    base = t
-    t, r, rss, _ = run_child(python_cmd("-m", "actuator_design", "--help"), repeats=max(repeats, 5), env=env)
-    out.append(Measurement("start-up", "actuator-design --help", None, t, r, peak_rss_mb=rss,
-                           ratio_to="bare python", ratio=t / base, note="target < 0.3 s"))
     with tempfile.TemporaryDirectory(prefix="ad-bench-") as tmp:
         for suffix in (".csv", ".parquet"):
             path = write_tidy_table(Path(tmp) / f"isometric{suffix}", rows)

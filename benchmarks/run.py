@@ -24,7 +24,7 @@ FULL = {"sizes": [100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000], "repeats"
 QUICK = {"sizes": [100, 1_000, 10_000], "repeats": 2, "naive_max": 1_000, "alt_max": 10_000,
          "small_fits": 20, "rows": 20_000, "cli_repeats": 1, "score_sets": 10_000, "design_evals": 2_000}
 
-CASES = ("fitting", "scoring", "design", "rigs", "cli")
+CASES = ("fitting", "scoring", "design", "rigs", "imports", "cli")
 
 
 def _fmt_seconds(s: float) -> str:
@@ -89,6 +89,10 @@ def main(argv: list[str] | None = None) -> int:
             from benchmarks import bench_rigs
 
             rows += bench_rigs.run(rows=cfg["rows"], repeats=cfg["cli_repeats"])
+        elif case == "imports":
+            from benchmarks import bench_imports
+
+            rows += bench_imports.run(repeats=cfg["cli_repeats"])
         elif case == "cli":
             from benchmarks import bench_cli
 
