@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks.harness import Measurement, python_cmd, run_child
+from benchmarks.harness import Measurement, busy_neighbour, python_cmd, run_child
 
 LO_M, FLO_N = 0.20, 300.0
 
@@ -48,6 +48,21 @@ def _whole_read_argv(path: Path) -> list[str]:
     return python_cmd("-c", code)
 
 
+def _busy_rows(case, label, rows, path, fit_argv, quiet_read, quiet_fit, repeats, env) -> list[Measurement]:
+    """The bare read and ``fit`` again, each with a busy neighbour on one of the cores."""
+    bound = 20.0 * (quiet_read + quiet_fit) * repeats + 30.0
+    with busy_neighbour(bound):
+        t_read, r_read, _, _ = run_child(_bare_read_argv(path), repeats=repeats, env=env)
+        t_fit, r_fit, rss, _ = run_child(fit_argv, repeats=repeats, env=env)
+    slow_read, slow_fit = t_read / quiet_read, t_fit / quiet_fit
+    return [Measurement(case, f"bare {label}, busy neighbour", rows, t_read, r_read,
+                        note=f"{slow_read:.2f}x its quiet time"),
+            Measurement(case, "actuator-design fit, busy neighbour", rows, t_fit, r_fit, peak_rss_mb=rss,
+                        ratio_to="bare read (busy)", ratio=t_fit / t_read,
+                        note=f"{slow_fit:.2f}x its quiet time (the bare read: {slow_read:.2f}x); "
+                             "target: degrades no more than the read")]
+
+
 def run(*, rows: int, repeats: int, demo: bool = True) -> list[Measurement]:
     """Run the CLI cases; ``rows`` is the size of the end-to-end file."""
     out: list[Measurement] = []
@@ -66,6 +81,7 @@ def run(*, rows: int, repeats: int, demo: bool = True) -> list[Measurement]:
             out.append(Measurement(f"fit end to end ({suffix[1:]})", "actuator-design fit", rows, t, r,
                                    peak_rss_mb=rss, ratio_to="bare read", ratio=t / t_read,
                                    note="target <= 1.3x the bare read; RSS < 500 MB"))
+            out += _busy_rows(f"fit end to end ({suffix[1:]})", label, rows, path, argv, t_read, t, repeats, env)
             if suffix == ".csv":
                 t, r, rss, _ = run_child(_whole_read_argv(path), repeats=1, env=env)
                 out.append(Measurement("fit end to end (csv)", "pandas read_csv whole file (C engine)", rows,

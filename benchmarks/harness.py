@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import os
 import platform
@@ -106,6 +107,25 @@ def run_child(argv: list[str], *, repeats: int = 3, env: dict | None = None) -> 
         code = int(fields[1])
         peak = max(peak, int(fields[0]) / 1024.0)      # Linux reports KiB
     return statistics.median(times), len(times), peak, code
+
+
+_SPIN = "import time\nend = time.monotonic() + float({seconds})\nwhile time.monotonic() < end:\n    pass\n"
+
+
+@contextlib.contextmanager
+def busy_neighbour(max_seconds: float):
+    """Run the body while a second process spins on one core (it stops by itself after ``max_seconds``).
+
+    The neighbour is a bare ``python -S`` busy loop, the way another developer's test run or a batch
+    job occupies a core of a shared machine; it is terminated when the body ends.
+    """
+    proc = subprocess.Popen([sys.executable, "-S", "-c", _SPIN.format(seconds=max_seconds)])
+    try:
+        time.sleep(0.05)                      # let it start spinning
+        yield proc
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
 
 
 def self_peak_rss_mb() -> float:
