@@ -93,17 +93,28 @@ class FileProbe:
                                  "as UTF-8 CSV, or give --format for a binary format", source=self.path)
         return self.head.decode(self.encoding, errors="ignore" if not self.complete else "strict")
 
-    def head_lines(self) -> list[str]:
+    def head_lines(self, limit: int | None = None) -> list[str]:
         """Complete lines of the head, without line endings (a line cut by the head limit is dropped).
 
         Lines break at ``\\n``, ``\\r\\n`` and ``\\r`` only, as pandas counts them, so line numbers agree.
+        With ``limit``, at most the first ``limit`` lines (the rest of the head is not split).
         """
-        lines = _LINE_BREAK.split(self.head_text())
+        pieces = _LINE_BREAK.split(self.head_text(), maxsplit=limit or 0)
+        if limit is not None and len(pieces) > limit:
+            return pieces[:limit]               # each of these ended in a line break
+        lines = pieces
         if lines and lines[-1] == "":
             lines = lines[:-1]
         if not self.complete and lines:
             lines = lines[:-1]
         return lines
+
+    def holds_more_lines_than(self, count: int) -> bool:
+        """True when the file has text past its first ``count`` lines (a cut head always has)."""
+        if not self.complete:
+            return True
+        pieces = _LINE_BREAK.split(self.head_text(), maxsplit=count)
+        return len(pieces) > count and pieces[-1] != ""
 
 
 def probe_file(path) -> FileProbe:

@@ -274,8 +274,16 @@ class TableHead:
     layout: TableLayout
 
 
+#: Lines of a text file's head that are split and analyzed in Python: the header and enough data
+#: rows to tell separators and column widths; the rest of the file goes to pyarrow or pandas' C parser.
+HEAD_ROWS = 256
+
+
 def table_head(probe) -> TableHead:
     """Split and analyze the head of a text file (use ``FileProbe.table_head``, which keeps the result).
+
+    Only the first :data:`HEAD_ROWS` lines are analyzed, whatever the file's size; a file whose
+    header reaches past them (a long preamble) is analyzed on its whole head.
 
     Parameters
     ----------
@@ -287,10 +295,19 @@ def table_head(probe) -> TableHead:
     InputFileError
         As :func:`analyze_rows`.
     """
-    lines = probe.head_lines()
+    if probe.holds_more_lines_than(HEAD_ROWS):
+        lines = probe.head_lines(HEAD_ROWS)
+        try:
+            return _analyzed(lines, probe, complete=False)
+        except InputFileError:
+            pass             # a preamble longer than HEAD_ROWS lines: analyze the whole head, as before
+    return _analyzed(probe.head_lines(), probe, complete=probe.complete)
+
+
+def _analyzed(lines: list[str], probe, *, complete: bool) -> TableHead:
     delimiter = sniff_delimiter(lines)
     rows = split_rows(lines, delimiter)
-    layout = analyze_rows(rows, source=probe.path, complete=probe.complete, delimiter=delimiter)
+    layout = analyze_rows(rows, source=probe.path, complete=complete, delimiter=delimiter)
     return TableHead(lines=lines, delimiter=delimiter, rows=rows, layout=layout)
 
 
