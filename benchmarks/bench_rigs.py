@@ -6,6 +6,8 @@ Cases
   import streams 1e6-row chunks, so its peak RSS stays bounded whatever the file size.
 - The reference measured in the same run: ``pandas.read_csv`` of the whole file in a child process
   (memory grows with the file).
+- Small files: a 1e4-row tidy CSV fitted in-process (``actuator_design.fit``, force-length, bounded)
+  against a bare ``pyarrow.csv.read_csv`` plus ``numpy.polyfit`` of the same file, both warm.
 
 Run alone with ``python -m benchmarks.bench_rigs [--rows N]``; ``run(rows=..., repeats=...)`` returns
 :class:`~benchmarks.harness.Measurement` rows for the suite runner.
@@ -20,7 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks.harness import Measurement, python_cmd, run_child
+from benchmarks.harness import Measurement, python_cmd, run_child, time_call
+
+SMALL_ROWS = 10_000
 
 
 def write_rig_csv(path: Path, n: int, seed: int = 11) -> Path:
@@ -38,9 +42,31 @@ def write_rig_csv(path: Path, n: int, seed: int = 11) -> Path:
     return path
 
 
+def small_file_rows(repeats: int) -> list[Measurement]:
+    """Per-file in-process cost of fitting a 1e4-row CSV against a bare pyarrow read + numpy fit."""
+    import pyarrow.csv as pacsv
+
+    import actuator_design
+    from benchmarks.bench_cli import LO_M, write_tidy_table
+
+    def bare(path):
+        table = pacsv.read_csv(path)
+        return np.polyfit(table.column(0).to_numpy(), table.column(1).to_numpy(), 2)
+
+    with tempfile.TemporaryDirectory(prefix="bench-small-") as tmp:
+        path = write_tidy_table(Path(tmp) / "small.csv", SMALL_ROWS)
+        reps = max(10, 5 * repeats)
+        t_ref, r_ref = time_call(lambda: bare(path), repeats=reps, warmup=2)
+        t, r = time_call(lambda: actuator_design.fit(path, law="force-length", lo=LO_M, bounds="klute2002"),
+                         repeats=reps, warmup=2)
+    return [Measurement("small files", "bare pyarrow read + numpy polyfit", SMALL_ROWS, t_ref, r_ref),
+            Measurement("small files", "actuator_design.fit in-process", SMALL_ROWS, t, r,
+                        ratio_to="bare read + fit", ratio=t / t_ref, note="target <= 3x")]
+
+
 def run(*, rows: int, repeats: int) -> list[Measurement]:
-    """Import an n-row CSV to parquet and read it whole with pandas; times and peak RSS."""
-    out: list[Measurement] = []
+    """Import an n-row CSV to parquet and read it whole with pandas; the small-file case."""
+    out: list[Measurement] = small_file_rows(repeats)
     with tempfile.TemporaryDirectory(prefix="bench-rigs-") as tmp:
         csv = write_rig_csv(Path(tmp) / "big.csv", rows)
         size_mb = csv.stat().st_size / 2**20

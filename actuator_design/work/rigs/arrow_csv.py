@@ -15,6 +15,8 @@ last one fewer), as from the generic reader.
 
 from __future__ import annotations
 
+import os
+
 from collections import deque
 from typing import Callable, Iterator, Sequence
 
@@ -98,16 +100,23 @@ def _parse_block(block: memoryview, *, delimiter: str, width: int, wanted: Seque
     return pieces, table.num_rows
 
 
+def _block_bytes(handle, start: int) -> int:
+    """Block size for the text from byte ``start``: :data:`BLOCK_BYTES`, or less for a smaller file
+    (whose whole text then is one block, with no 32 MB buffer to allocate)."""
+    return max(1, min(BLOCK_BYTES, os.fstat(handle.fileno()).st_size - start + 1))
+
+
 def _blocks(handle, start: int) -> Iterator[tuple[memoryview, bool]]:
     """Blocks of whole lines from byte ``start``: ``(text, is_last)``, each a view of one reused
     buffer, valid until the next block is asked for; raise :class:`_Fallback` on a line longer than a
     block."""
     handle.seek(start)
-    buffer = bytearray(2 * BLOCK_BYTES)
+    block = _block_bytes(handle, start)
+    buffer = bytearray(2 * block)
     view = memoryview(buffer)
     filled = 0
     while True:
-        got = handle.readinto(view[filled:filled + BLOCK_BYTES])
+        got = handle.readinto(view[filled:filled + block])
         end = filled + got
         if not got:
             if end:
@@ -115,7 +124,7 @@ def _blocks(handle, start: int) -> Iterator[tuple[memoryview, bool]]:
             return
         cut = buffer.rfind(b"\n", 0, end) + 1
         if cut == 0:
-            if end > BLOCK_BYTES:
+            if end > block:
                 raise _Fallback
             filled = end
             continue
@@ -195,7 +204,9 @@ def read_plain_chunks(path, *, offset: int, delimiter: str, channels: Sequence[C
             yield _parse_block(block, delimiter=delimiter, width=len(channels), wanted=wanted, final=final)
 
     with open(path, "rb") as handle:
-        blocks = prefetch(parsed(handle))      # the next block is parsed while this one is used
+        # The next block is parsed in a thread while this one is used; one block needs no thread.
+        several = _block_bytes(handle, offset) == BLOCK_BYTES
+        blocks = prefetch(parsed(handle)) if several else parsed(handle)
         try:
             for pieces, _ in blocks:
                 pending.add(pieces)

@@ -103,8 +103,7 @@ def open_table(probe: FileProbe, *, reader: str, reader_version: str) -> RigSour
     if probe.encoding is None:
         raise InputFileError("file holds binary data, not a text table; give --format xlsx, tdms or "
                              "parquet if it is one of those, or export the data as CSV", source=source)
-    lines = probe.head_lines()
-    stored = _stored_metadata(lines, source)
+    stored = _stored_metadata(probe.head_lines(5), source)
     layout = probe.table_head.layout
     delimiter = layout.delimiter
     channels = textparse.make_channels(layout, source=source, line=f"line {layout.names_index + 1}")

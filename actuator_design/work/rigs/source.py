@@ -109,13 +109,6 @@ class FileProbe:
             lines = lines[:-1]
         return lines
 
-    def holds_more_lines_than(self, count: int) -> bool:
-        """True when the file has text past its first ``count`` lines (a cut head always has)."""
-        if not self.complete:
-            return True
-        pieces = _LINE_BREAK.split(self.head_text(), maxsplit=count)
-        return len(pieces) > count and pieces[-1] != ""
-
 
 def probe_file(path) -> FileProbe:
     """Read ``path`` once: size, head and text encoding (the SHA-256 follows on first use).

@@ -295,10 +295,10 @@ def table_head(probe) -> TableHead:
     InputFileError
         As :func:`analyze_rows`.
     """
-    if probe.holds_more_lines_than(HEAD_ROWS):
-        lines = probe.head_lines(HEAD_ROWS)
+    lines = probe.head_lines(HEAD_ROWS + 1)
+    if len(lines) > HEAD_ROWS:                       # more text follows the analyzed lines
         try:
-            return _analyzed(lines, probe, complete=False)
+            return _analyzed(lines[:HEAD_ROWS], probe, complete=False)
         except InputFileError:
             pass             # a preamble longer than HEAD_ROWS lines: analyze the whole head, as before
     return _analyzed(probe.head_lines(), probe, complete=probe.complete)
