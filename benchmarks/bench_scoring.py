@@ -14,6 +14,20 @@ LOWER = [-13.5, 9.0, -14.0, 0.12, 0.12, 1.2]
 UPPER = [-4.5, 28.2, -3.5, 0.41, 0.41, 1.8]
 
 
+def scratch_memory_mb(scorer, sets) -> tuple[float, float]:
+    """Peak traced allocation of one scorer call beyond its result arrays, and the result size [MB]."""
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        result = scorer(sets)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    kept = sum(a.nbytes for a in (result.passed, result.value, result.margin, result.quality, result.score))
+    return (peak - kept) / 2**20, kept / 2**20
+
+
 def run(n_sets: int, *, repeats: int) -> list[Measurement]:
     """Score ``n_sets`` random parameter sets (k1, k2, k3, a_rel, b_rel, eccentric asymptote)."""
     from actuator_design.domain.candidate import Candidate, ForceLengthParameters, ForceVelocityParameters
@@ -27,7 +41,11 @@ def run(n_sets: int, *, repeats: int) -> list[Measurement]:
     scorer = VectorizedScorer(envelope)
     t, r = time_call(lambda: scorer(sets), repeats=repeats)
     out = [Measurement("envelope scoring", "vectorized scorer, one call", n_sets, t, r,
-                       note=f"{n_sets / t:,.0f} sets/s (target >= 1e6/s)")]
+                       note=f"{n_sets / t:,.0f} sets/s (target >= 2e6/s)")]
+    for n in (n_sets, 4 * n_sets):
+        scratch, result = scratch_memory_mb(scorer, rng.uniform(LOWER, UPPER, (n, 6)))
+        out.append(Measurement("envelope scoring", "scratch memory beyond the result arrays", n, 0.0, 1,
+                               note=f"{scratch:.0f} MB of temporaries (result {result:.0f} MB); target <= 64 MB"))
     sample = sets[:50]
 
     def scalar_loop():

@@ -88,6 +88,15 @@ def _quality(passed, margin, scale):
     return q
 
 
+def _check_finite(x: np.ndarray, offset: int) -> None:
+    """Raise on the first set (row ``offset`` on) with a NaN or infinite value in k1..b_rel."""
+    finite = np.isfinite(x[:, :5]).all(axis=1)
+    if not finite.all():
+        i = int(np.flatnonzero(~finite)[0])
+        raise ValidationError(f"parameter set {offset + i} has a NaN or infinite value in k1..b_rel: "
+                              f"{x[i].tolist()}")
+
+
 class _Builder:
     """Collects one chunk's criteria: name, passed, value, margin and score scale of each."""
 
@@ -286,25 +295,26 @@ class VectorizedScorer:
         if x.ndim != 2 or x.shape[1] not in (5, 6):
             raise ValidationError(f"parameter sets must be an (N x 5) or (N x 6) array of "
                                   f"{', '.join(COLUMNS)}; got shape {x.shape}")
-        if not np.isfinite(x[:, :5]).all():
-            i = int(np.flatnonzero(~np.isfinite(x[:, :5]).all(axis=1))[0])
-            raise ValidationError(f"parameter set {i} has a NaN or infinite value in k1..b_rel: {x[i].tolist()}")
         n = x.shape[0]
+        _check_finite(x[:1], 0)
         first = self._chunk(x[:1])
         names, c = tuple(first.names), len(first.names)
-        # (C, N) storage: each criterion's column is contiguous; exposed transposed as (N, C)
-        passed = np.empty((c, n), dtype=np.int8)
-        value = np.empty((c, n))
-        margin = np.empty((c, n))
-        for i in range(0, n, CHUNK):
-            chunk = self._chunk(x[i:i + CHUNK])
-            for j, (p, v, m) in enumerate(chunk.columns):
-                passed[j, i:i + CHUNK] = p
-                value[j, i:i + CHUNK] = v
-                margin[j, i:i + CHUNK] = m
         scales = np.array(first.scales)[:, None]
-        quality = _quality(passed, margin, scales)
-        score = np.round(100.0 * quality.mean(axis=0), 1)
+        # (C, N) storage: each criterion's column is contiguous; exposed transposed as (N, C). Every
+        # temporary is one chunk's (CHUNK sets), so scratch memory does not grow with N.
+        passed = np.empty((c, n), dtype=np.int8)
+        value, margin, quality = np.empty((c, n)), np.empty((c, n)), np.empty((c, n))
+        score = np.empty(n)
+        for i in range(0, n, CHUNK):
+            rows = slice(i, min(i + CHUNK, n))
+            _check_finite(x[rows], i)
+            chunk = self._chunk(x[rows])
+            for j, (p, v, m) in enumerate(chunk.columns):
+                passed[j, rows] = p
+                value[j, rows] = v
+                margin[j, rows] = m
+            quality[:, rows] = _quality(passed[:, rows], margin[:, rows], scales)
+            score[rows] = np.round(100.0 * quality[:, rows].mean(axis=0), 1)
         return ParameterSetScores(names, passed.T, value.T, margin.T, quality.T, score)
 
 
