@@ -8,14 +8,34 @@ Cases, on the shipped search space (``data/designs/search_space.toml``):
 - the obvious alternative, one :func:`~actuator_design.work.design.predict.predict_design` call per
   design (full sampled-curve and parameter scores), timed on a few designs and extrapolated;
 - a complete ``search_designs`` run (sampling, evaluation, Nelder–Mead refinement, sensitivity,
-  Pareto fronts, prediction of the best design).
+  Pareto fronts, prediction of the best design);
+- the peak memory of a whole search in a child process at budgets ``n`` and ``10 n`` (1e5 and 1e6 in
+  the full suite), against a child that only imports the search.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from benchmarks.harness import Measurement, time_call
+from benchmarks.harness import Measurement, python_cmd, run_child, time_call
+
+_SEARCH = ("from pathlib import Path; from actuator_design.domain.envelope import get_envelope; "
+           "from actuator_design.resources import data_file; "
+           "from actuator_design.work.design.search import search_designs; "
+           "from actuator_design.work.design.space import load_space; "
+           "space = load_space(Path(str(data_file('designs', 'search_space.toml')))); "
+           "budget = {budget}; budget and search_designs(space, get_envelope('klute2002'), budget=budget, seed=0)")
+
+
+def memory_rows(budgets) -> list[Measurement]:
+    """Peak RSS of a whole search at each budget, in a child process, against the imports alone."""
+    t0, r0, base, _ = run_child(python_cmd("-c", _SEARCH.format(budget=0)), repeats=1)
+    out = [Measurement("design search memory", "child importing the search only", None, t0, r0, peak_rss_mb=base)]
+    for budget in budgets:
+        t, r, rss, _ = run_child(python_cmd("-c", _SEARCH.format(budget=budget)), repeats=1)
+        out.append(Measurement("design search memory", "search_designs, whole search", budget, t, r,
+                               peak_rss_mb=rss, note=f"{rss - base:.0f} MB over the imports"))
+    return out
 
 
 def run(n_designs: int, *, repeats: int) -> list[Measurement]:
@@ -55,4 +75,4 @@ def run(n_designs: int, *, repeats: int) -> list[Measurement]:
                            note=f"{1 / per:,.1f} designs/s, timed on {len(sample)}"))
     t, r = time_call(lambda: search_designs(space, envelope, budget=n_designs, seed=0), repeats=1, warmup=0)
     out.append(Measurement("design search", "search_designs end to end (incl. refinement)", n_designs, t, r))
-    return out
+    return out + memory_rows((n_designs, 10 * n_designs))
