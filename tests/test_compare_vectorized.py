@@ -96,3 +96,35 @@ def test_force_length_only_envelope():
 def test_bad_shapes_and_values_raise(bad):
     with pytest.raises(ValidationError):
         score_parameter_sets(bad, get_envelope("klute2002"))
+
+
+def _scratch_bytes(scorer, sets):
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        result = scorer(sets)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    kept = sum(a.nbytes for a in (result.passed, result.value, result.margin, result.quality, result.score))
+    return peak - kept
+
+
+def test_scratch_memory_does_not_grow_with_the_number_of_sets():
+    from actuator_design.work.compare.vectorized import CHUNK, VectorizedScorer
+
+    scorer = VectorizedScorer(get_envelope("klute2002"))
+    small = _scratch_bytes(scorer, _random_sets(2 * CHUNK, 1))
+    large = _scratch_bytes(scorer, _random_sets(6 * CHUNK, 2))
+    assert large < 1.15 * small + (1 << 20), (small, large)
+    assert large < 64 * 2**20
+
+
+def test_non_finite_set_in_a_later_chunk_is_named():
+    from actuator_design.work.compare.vectorized import CHUNK
+
+    sets = _random_sets(CHUNK + 10, 3)
+    sets[CHUNK + 4, 3] = np.nan
+    with pytest.raises(ValidationError, match=f"parameter set {CHUNK + 4} has a NaN"):
+        score_parameter_sets(sets, get_envelope("klute2002"))
