@@ -26,7 +26,7 @@ QUICK = {"sizes": [100, 1_000, 10_000], "repeats": 2, "naive_max": 1_000, "alt_m
          "small_fits": 20, "rows": 20_000, "cli_repeats": 1, "score_sets": 10_000, "design_evals": 2_000,
          "study_files": 24, "study_per_file": 2}
 
-CASES = ("fitting", "scoring", "design", "rigs", "cli", "study")
+CASES = ("fitting", "scoring", "design", "rigs", "imports", "cli", "study")
 
 
 def _fmt_seconds(s: float) -> str:
@@ -91,6 +91,10 @@ def main(argv: list[str] | None = None) -> int:
             from benchmarks import bench_rigs
 
             rows += bench_rigs.run(rows=cfg["rows"], repeats=cfg["cli_repeats"])
+        elif case == "imports":
+            from benchmarks import bench_imports
+
+            rows += bench_imports.run(repeats=cfg["cli_repeats"])
         elif case == "cli":
             from benchmarks import bench_cli
 

@@ -24,7 +24,7 @@ ACTUATORS = {
 PRESSURES_KPA = (200, 400, 600)
 LENGTHS = (0.85, 0.95, 1.0, 1.05, 1.15)
 LOADS = (0.15, 0.3, 0.45, 0.6, 0.7)
-FORCE_NOISE_N, LENGTH_NOISE_M, WOBBLE_M = 0.05, 2e-6, 5e-6
+FORCE_NOISE_N, LENGTH_NOISE_M, WOBBLE_M = 0.05, 2e-6, 4e-6   # wobble: 0.9 mm/s peak at 35 Hz
 FORCE_OFFSET_N = 0.0          # the load cell is tared before each run
 RECOIL_M = 2e-4
 #: Passive force at 1.15 Lo [FLo] (none below Lo).
@@ -60,18 +60,32 @@ def isometric_trial(rng, actuator, pressure_kpa, l):
     return _stim_trial(rng, np.full(t.size, l * LO_M), passive + active * rise, on.astype(float))
 
 
+def _hill_shortening(actuator, f0, load_rel, t_run):
+    """Shortening [m] under the constant force ``load_rel`` F0 by Hill's law at the current length, in
+    the multiplicative form the tool normalizes by, ``F = FL(L) f(V)`` with ``f`` eq (2) normalized
+    (``a = a_rel FL(L)``, ``b = a_rel V0``), integrated sample by sample; the velocity settles onto it
+    with a 1 ms lag."""
+    truth = ACTUATORS[actuator]
+    b, force = truth["a_rel"] * truth["v0_m_s"], load_rel * f0
+    out, moved = np.empty(t_run.size), 0.0
+    for i, t in enumerate(t_run):
+        length = LO_M - RECOIL_M * (1 - np.exp(-t / 5e-4)) - moved
+        fl = f0 * fl_normalized(actuator, length / LO_M) / fl_normalized(actuator, 1.0)
+        a = truth["a_rel"] * fl
+        moved += max(b * (fl - force) / (force + a), 0.0) * (1 - np.exp(-t / 1e-3)) / RATE_HZ
+        out[i] = moved
+    return out
+
+
 def release_trial(rng, actuator, pressure_kpa, load_rel):
     """A quick release at Lo against ``load_rel`` F0: a 0.15 s isometric hold under stimulus, shortening
-    at Hill's velocity for 0.1 s, then the stimulus off and a re-stretch ramp back to Lo."""
+    by Hill's law at the current length for 0.1 s, then the stimulus off and a re-stretch ramp back to Lo."""
     truth = ACTUATORS[actuator]
     f0, a_rel = flo_n(actuator, pressure_kpa) * fl_normalized(actuator, 1.0), truth["a_rel"]   # F0 at Lo
-    v0 = truth["v0_m_s"]
-    b = a_rel * v0                                    # b/V0 = a/F0 in Hill's law
-    speed = b * (1 - load_rel) / (load_rel + a_rel)   # eq (2) solved for V at F = load_rel F0
     pre, hold, run, ramp, post = (int(s * RATE_HZ) for s in (0.05, 0.15, 0.1, 0.1, 0.1))
     t_run = np.arange(1, run + 1) / RATE_HZ
     # series-elastic recoil (0.2 mm in ~1 ms), then the velocity settling onto Hill's with a 1 ms lag
-    shortening = RECOIL_M * (1 - np.exp(-t_run / 5e-4)) + speed * (t_run - 1e-3 * (1 - np.exp(-t_run / 1e-3)))
+    shortening = RECOIL_M * (1 - np.exp(-t_run / 5e-4)) + _hill_shortening(actuator, f0, load_rel, t_run)
     back = np.linspace(LO_M - shortening[-1], LO_M, ramp)
     length = np.r_[np.full(pre + hold, LO_M), LO_M - shortening, back, np.full(post, LO_M)]
     tau = 0.01
