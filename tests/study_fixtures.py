@@ -80,8 +80,7 @@ def _hill_shortening(actuator, f0, load_rel, t_run):
 def release_trial(rng, actuator, pressure_kpa, load_rel):
     """A quick release at Lo against ``load_rel`` F0: a 0.15 s isometric hold under stimulus, shortening
     by Hill's law at the current length for 0.1 s, then the stimulus off and a re-stretch ramp back to Lo."""
-    truth = ACTUATORS[actuator]
-    f0, a_rel = flo_n(actuator, pressure_kpa) * fl_normalized(actuator, 1.0), truth["a_rel"]   # F0 at Lo
+    f0 = flo_n(actuator, pressure_kpa) * fl_normalized(actuator, 1.0)   # F0 at Lo
     pre, hold, run, ramp, post = (int(s * RATE_HZ) for s in (0.05, 0.15, 0.1, 0.1, 0.1))
     t_run = np.arange(1, run + 1) / RATE_HZ
     # series-elastic recoil (0.2 mm in ~1 ms), then the velocity settling onto Hill's with a 1 ms lag

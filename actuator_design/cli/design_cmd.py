@@ -11,7 +11,7 @@ import typer
 
 from actuator_design.cli import options as o
 from actuator_design.cli.common import JsonOption, command_group, console, emit_json
-from actuator_design.cli.score_table import STATUS_STYLE, criteria_table
+from actuator_design.cli.score_table import STATUS_STYLE
 from actuator_design.formatting import fmt
 
 app = command_group("Design mode: predict an artificial muscle's curves from its construction "

@@ -10,9 +10,8 @@ Public API::
     from actuator_design.work.rigs import read_bench, iter_bench_chunks, iter_bench_arrays, inspect_rig, save_bench
 """
 
-from actuator_design.work.rigs.bench import (
-    BenchStream, inspect_rig, iter_bench_arrays, iter_bench_chunks, open_bench, read_bench, save_bench,
-)
+from actuator_design.work.rigs.bench import inspect_rig, iter_bench_arrays, iter_bench_chunks, read_bench, save_bench
+from actuator_design.work.rigs.stream import BenchStream, open_bench
 from actuator_design.work.rigs.mapping import RigProfile, load_profile, profile_to_toml
 from actuator_design.work.rigs.tidy import ATTRS_KEY, COLUMNS
 

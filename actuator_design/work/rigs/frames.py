@@ -106,7 +106,8 @@ def tidy_frame(frame, *, units: str | None = None, mapping=None, profile=None, s
         No length or force channel, or a missing or infinite value.
     """
     from actuator_design.work.rigs import mapping as mapping_mod
-    from actuator_design.work.rigs.bench import DEFAULT_CHUNKSIZE, BenchStream, _prepare_source, _stream_arrays
+    from actuator_design.work.rigs.bench import DEFAULT_CHUNKSIZE, _prepare_source, _stream_arrays
+    from actuator_design.work.rigs.stream import BenchStream
 
     if is_tidy(frame):
         return frame
