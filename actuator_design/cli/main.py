@@ -118,15 +118,25 @@ def main(argv: list[str] | None = None) -> int:
     from actuator_design.cli.options import DEPRECATIONS
 
     DEPRECATIONS.clear()
+    reported = False
     try:
-        with sanitized_streams(), run_scope(), captured_warnings() as caught:
-            code, message = _run(args, debug)
-            notes = warning_notes(caught) + ([] if message else list(DEPRECATIONS))
-        _report(message, notes)
+        try:
+            with sanitized_streams(), run_scope(), captured_warnings() as caught:
+                code, message = _run(args, debug)
+                notes = warning_notes(caught) + ([] if message else list(DEPRECATIONS))
+            _report(message, notes)
+            reported = True
+            return code
+        finally:
+            for signum, handler in previous.items():
+                signal.signal(signum, handler)
+    except KeyboardInterrupt:
+        # A signal handled outside the run itself (while its streams close, or as the handlers are put
+        # back, which runs pending handlers): the run is over either way; say so once, with its code.
+        code, message = _interrupted()
+        if not reported:
+            _report(message, [])
         return code
-    finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
 
 
 def _report(message: str | None, notes: list[str]) -> None:
@@ -187,6 +197,10 @@ def _run(args: list[str], debug: bool) -> tuple[int, str | None]:
         # a command was given no arguments at all.
         if callable(getattr(exc, "show", None)) and isinstance(getattr(exc, "exit_code", None), int):
             return _usage_error(exc)
+        if _received:
+            # The signal's KeyboardInterrupt surfaced as another error: an extension module (matplotlib's
+            # pybind11 bindings) reports an interrupted argument conversion as a TypeError.
+            return _interrupted()
         if debug:
             raise
         return EXIT_INTERNAL, (f"internal error ({type(exc).__name__}: {' '.join(str(exc).split())}); "
