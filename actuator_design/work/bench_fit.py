@@ -193,10 +193,6 @@ def extract_recording(table, path: Path, options: PipelineOptions, first_index: 
 def open_recording(path: Path, options: PipelineOptions):
     """The load stage for one file: the bench stream :func:`~actuator_design.work.rigs.open_bench` gives,
     read with ``options.rig``."""
-    return _open(path, options)
-
-
-def _open(path: Path, options: PipelineOptions):
     from actuator_design.work.rigs import open_bench
 
     rig = options.rig
@@ -240,7 +236,7 @@ def extract_points(paths, options: PipelineOptions | None = None) -> tuple:
     points, skipped = [], []
     for index, item in enumerate(paths):
         name, item = bench_item(item, index)
-        table = _open(item, options).table() if isinstance(item, Path) else item
+        table = open_recording(item, options).table() if isinstance(item, Path) else item
         found, _ = extract_recording(table, name, options, len(points))
         points.extend(found.points)
         skipped.extend(found.skipped)
@@ -274,7 +270,7 @@ def fit_bench(paths, options: PipelineOptions | None = None) -> BenchData:
     points, skipped, traces, streams, metadata = [], [], [], [], []
     columns: set = set()
     for name, item in items:
-        stream = _open(item, options) if isinstance(item, Path) else None
+        stream = open_recording(item, options) if isinstance(item, Path) else None
         metadata.append(stream.metadata if stream else item.attrs[ATTRS_KEY])
         have = list(stream.columns if stream else item.columns)
         columns.update(have)

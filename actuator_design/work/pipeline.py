@@ -370,9 +370,10 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
     paths = []
     for index, item in enumerate(inputs):
         if not isinstance(item, (str, os.PathLike)):
-            paths.append(_frame_key(item, index, records))
-            bench.append(item)
-            bench_names.append(paths[-1])
+            key, table = _frame_key(item, index, records)
+            paths.append(key)
+            bench.append(table)
+            bench_names.append(key)
             continue
         path = Path(item)
         paths.append(path)
@@ -406,22 +407,18 @@ def assess(inputs: Sequence, options: PipelineOptions | None = None) -> Assessme
     return _assessment(candidates, envelope, fit, points, bench_data, records, paths, options, __version__)
 
 
-def _frame_key(frame, index: int, records: dict) -> Path:
-    """Record a DataFrame input's provenance (a SHA-256 of its contents) under the name ``DataFrame N``."""
-    import hashlib
-
-    import pandas as pd
-
+def _frame_key(frame, index: int, records: dict) -> tuple[Path, object]:
+    """A DataFrame input as its tidy table, named ``DataFrame N``, with its provenance recorded (the
+    SHA-256 of its contents the frame's rig source computed)."""
     from actuator_design.work.rigs.frames import tidy_frame
 
     name = f"DataFrame {index + 1}"
     table = tidy_frame(frame, source=name)
-    digest = hashlib.sha256(pd.util.hash_pandas_object(table, index=False).to_numpy().tobytes()).hexdigest()
     meta = table.attrs.get("actuator_design", {})
-    records[Path(name)] = InputFile(name, name, "bench", digest, int(table.memory_usage(index=False).sum()),
-                                    reader="dataframe", units={k: v for k, v in (meta.get("units") or {}).items()
-                                                               if v is not None})
-    return Path(name)
+    records[Path(name)] = InputFile(name, name, "bench", meta.get("sha256", ""),
+                                    int(table.memory_usage(index=False).sum()), reader=meta.get("reader"),
+                                    units={k: v for k, v in (meta.get("units") or {}).items() if v is not None})
+    return Path(name), table
 
 
 def _points_rows(points) -> dict:

@@ -54,13 +54,12 @@ from actuator_design.domain.fit_result import FitReport, LevelFit
 from actuator_design.errors import ActuatorDesignError, ValidationError
 from actuator_design.formatting import activation_text
 from actuator_design.work.fitting.force_length_fit import solve_force_length
+from actuator_design.work.options import DEFAULT_ISOMETRIC_VELOCITY, LAWS
 from actuator_design.work.fitting.force_velocity_fit import fit_force_velocity
 from actuator_design.work.fitting.fit_range import LengthHistogram, fit_in_range, outside_note
 from actuator_design.work.fitting.normalization import fl_at_length
 from actuator_design.work.fitting.sufficient_stats import reduce_force_length
 
-LAWS = ("force-length", "force-velocity", "both")
-DEFAULT_ISOMETRIC_VELOCITY = 1e-4      # m/s
 LEVEL_TOLERANCE = 0.02                 # fraction of the level: one set point
 RANGE_FLOOR = 0.01                     # fraction of the activation range: the tolerance near zero
 FV_LENGTH_WINDOW = 0.02                # isometric rows within 2 % of Lo anchor F0
