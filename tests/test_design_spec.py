@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from actuator_design.domain.design import (
-    MAX_BRAID_ANGLE_DEG, MIN_REST_FORCE_RATIO, ZERO_FORCE_BRAID_ANGLE_DEG, Design, design_from_mapping, design_to_toml, load_design,
+    MAX_BRAID_ANGLE_DEG, MAX_SUPPLY_PRESSURE_KPA, MIN_REST_FORCE_RATIO, ZERO_FORCE_BRAID_ANGLE_DEG, Design, design_from_mapping, design_to_toml, load_design,
 )
 from actuator_design.errors import InputFileError, ValidationError
 from actuator_design.resources import data_file
@@ -114,6 +114,21 @@ def test_exactly_one_valve_conductance(drive, given):
         data["drive"]["sonic_conductance_dm3_s_bar"] = 0.5
     err = _error(data)
     assert err.where == "field 'drive.sonic_conductance_dm3_s_bar'" and f"(given: {given})" in err.message
+
+
+@pytest.mark.parametrize("pressure", [MAX_SUPPLY_PRESSURE_KPA * (1 + 1e-9), 1e4, 1e9])
+def test_a_supply_beyond_a_pneumatic_drive_is_refused(pressure):
+    data = _base()
+    data["drive"]["max_pressure_kpa"] = pressure
+    err = _error(data)
+    assert err.where == "field 'drive.max_pressure_kpa'"
+    assert "at most 1600 kPa (16 bar" in err.message and f"not {pressure:g} kPa" in err.message
+
+
+def test_the_highest_pneumatic_supply_is_accepted():
+    data = _base()
+    data["drive"]["max_pressure_kpa"] = MAX_SUPPLY_PRESSURE_KPA
+    assert design_from_mapping(data).drive.max_pressure_kpa == MAX_SUPPLY_PRESSURE_KPA
 
 
 def test_conductance_in_the_catalogue_unit_equals_the_si_key():

@@ -60,6 +60,10 @@ ZERO_FORCE_BRAID_ANGLE_DEG = math.degrees(math.acos(1.0 / math.sqrt(3.0)))
 MIN_REST_FORCE_RATIO = 0.01
 #: Largest rest braid angle [deg] accepted: where ``2 cot^2 alpha0 - 1`` = :data:`MIN_REST_FORCE_RATIO`.
 MAX_BRAID_ANGLE_DEG = math.degrees(math.atan(math.sqrt(2.0 / (1.0 + MIN_REST_FORCE_RATIO))))
+#: Highest supply pressure accepted, gauge [kPa]: 16 bar, the top pressure rating of common pneumatic
+#: valves, fittings and regulators. The drive model is for air (polytropic chamber, ISO 6358 valve); a
+#: hydraulic muscle at several MPa is outside it.
+MAX_SUPPLY_PRESSURE_KPA = 1600.0
 #: One dm³/(s bar), the catalogue unit of a valve's sonic conductance, in m³/(s Pa).
 DM3_S_BAR = 1e-8
 #: Relative disagreement tolerated when a file gives both braid-geometry pairs.
@@ -238,7 +242,7 @@ class DriveSpec(_Spec):
     ----------
     max_pressure_kpa : float
         Regulated supply pressure, gauge [kPa]: the maximal activation the envelope applies at, and
-        the muscle's pressure at rest.
+        the muscle's pressure at rest; at most :data:`MAX_SUPPLY_PRESSURE_KPA`.
     sonic_conductance_dm3_s_bar : float or None
         Valve sonic conductance C in the catalogue unit [dm³/(s bar)] (ISO 6358-1).
     sonic_conductance_m3_s_pa : float or None
@@ -260,6 +264,16 @@ class DriveSpec(_Spec):
     critical_pressure_ratio: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)]
     dead_volume_cm3: NonNegative = 0.0
     polytropic_index: Annotated[float, Field(ge=1, le=1.4, allow_inf_nan=False)] = 1.0
+
+    @field_validator("max_pressure_kpa")
+    @classmethod
+    def _pneumatic_supply(cls, value):
+        if value > MAX_SUPPLY_PRESSURE_KPA:
+            raise PydanticCustomError(
+                "supply_pressure", "must be at most {limit} kPa (16 bar, the top rating of common pneumatic "
+                "valves and fittings; the drive model is for air), not {value} kPa",
+                {"limit": _show(MAX_SUPPLY_PRESSURE_KPA), "value": _show(value)})
+        return value
 
     @model_validator(mode="after")
     def _one_conductance(self):
