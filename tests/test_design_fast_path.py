@@ -13,7 +13,7 @@ from actuator_design.resources import data_file
 from actuator_design.work.compare.settings import CompareSettings
 from actuator_design.work.design.batch import DesignBatch, force_at, force_velocity_normalized, normalization
 from actuator_design.work.design.rig import design_rig
-from actuator_design.work.design.simulated import analyse_bench, simulate_bench
+from actuator_design.work.design.simulated import RELEASE_ADVICE, analyse_bench, design_reason, simulate_bench
 
 DAMPERS = [{"type": "none"}, {"type": "linear", "coefficient_n_s_per_m": 700.0},
            {"type": "orifice", "piston_area_mm2": 314.0, "orifice_area_mm2": 4.0},
@@ -78,6 +78,7 @@ def test_bare_releases_bounce_and_are_refused_with_the_extractors_reason():
     analysis = analyse_bench(design, simulate_bench(design), get_envelope(), CompareSettings())
     assert len(analysis.refused) == 6
     assert all("never reaches a constant" in why or "work-loop" in why for _, why in analysis.refused)
+    assert all(why.endswith(RELEASE_ADVICE) and "--window" not in why for _, why in analysis.refused)
     assert analysis.fit.force_length is not None and analysis.fit.force_velocity is None
 
 
@@ -93,3 +94,16 @@ def test_step_response_times_against_muscle(damped):
     assert 0.5 * tau < analysis.rise_s < 1.0 * tau
     rise = [c for c in muscle_criteria(analysis.rise_s, analysis.fall_s) if c.criterion.startswith("rise")]
     assert rise and not any(c.passed for c in rise)
+
+
+@pytest.mark.parametrize("message, kept", [
+    ("trial 2 never reaches a constant force while shortening: the force stays within ±6.6 N of 330 N for "
+     "less than 0.008 s; check the load or give --window T0:T1",
+     "trial 2 never reaches a constant force while shortening: the force stays within ±6.6 N of 330 N for "
+     "less than 0.008 s"),
+    ("trial 5 is a work-loop trial (signals: 3 strokes); a work loop gives no steady-state point: analyse it "
+     "with `actuator-design workloop`", "trial 5 is a work-loop trial (signals: 3 strokes)"),
+    ("trial 1 has no data", "trial 1 has no data"),
+])
+def test_a_refused_release_gets_design_advice_not_the_measured_data_fix(message, kept):
+    assert design_reason(message) == f"{kept}; {RELEASE_ADVICE}"

@@ -38,6 +38,10 @@ from actuator_design.work.simulation import Supply, rise_fall_times, simulate_is
 #: Largest number of samples a simulated bench records (about 160 MB of channels): beyond it a design's
 #: chamber fills so slowly against its valve that the campaign would last hours.
 MAX_SIMULATED_SAMPLES = 4e6
+#: What design mode advises for a simulated release that gave no point (the extractor's own advice
+#: is for a measured recording: a window or the ``workloop`` command).
+RELEASE_ADVICE = ("in a design, a damper ([damper]) or viscous braid friction (friction.viscous_n_s_per_m) "
+                  "steadies a muscle that bounces after its release")
 
 
 @dataclass(frozen=True)
@@ -275,6 +279,13 @@ def _extracted(frame, options, name: str):
     return list(extract_points([tidy_frame(frame, source=name)], options).points)
 
 
+def design_reason(message: str) -> str:
+    """The extractor's reason for a simulated release, its advice for measured data (``--window``, the
+    ``workloop`` command) replaced by :data:`RELEASE_ADVICE`."""
+    clauses = [c for c in message.split("; ") if "--window" not in c and "`actuator-design" not in c]
+    return "; ".join(clauses + [RELEASE_ADVICE])
+
+
 def analyse_bench(design: Design, bench: SimulatedBench, envelope, settings, v_lo_m_s: float | None = None,
                   name: str | None = None, noise: SensorNoise | None = None) -> BenchAnalysis:
     """Extract, fit and score a simulated campaign with the stages measured recordings go through.
@@ -308,7 +319,7 @@ def analyse_bench(design: Design, bench: SimulatedBench, envelope, settings, v_l
             released += _extracted(_frame([rec], bench.supply_pa, number, noise, rng), options,
                                    f"simulated releases, {load:.4g} N")
         except ValidationError as exc:
-            refused.append((load, exc.message))
+            refused.append((load, design_reason(exc.message)))
     fit = fit_point_sets([_extracted(holds, options, "simulated isometric holds"), released], options, label)
     candidate = fit_candidate(fit, [label], name=label)
     times = rise_fall_times(bench.step)
@@ -316,5 +327,5 @@ def analyse_bench(design: Design, bench: SimulatedBench, envelope, settings, v_l
                          score(candidate, options, envelope), float(times["rise_s"]), float(times["fall_s"]))
 
 
-__all__ = ["BenchPlan", "SensorNoise", "SimulatedBench", "BenchAnalysis", "simulate_bench", "bench_frames",
+__all__ = ["RELEASE_ADVICE", "design_reason", "BenchPlan", "SensorNoise", "SimulatedBench", "BenchAnalysis", "simulate_bench", "bench_frames",
            "analyse_bench", "fill_time_constant"]
