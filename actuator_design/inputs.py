@@ -107,6 +107,9 @@ def _stat(path: Path, kind: str) -> os.stat_result:
     try:
         return os.stat(path)
     except FileNotFoundError:
+        if os.path.islink(path):
+            raise InputFileError(f"is a symbolic link to a missing file ({os.readlink(path)}); point it at the "
+                                 "file or remove it", source=path) from None
         raise InputFileError("file not found; check the path", source=path) from None
     except PermissionError:
         raise InputFileError("permission denied; make the file readable", source=path) from None
@@ -124,7 +127,9 @@ def _refuse_irregular(path: Path, st: os.stat_result, kind: str) -> None:
     if stat.S_ISREG(st.st_mode):
         return
     what = next((name for test, name in _FILE_TYPES if test(st.st_mode)), "not a regular file")
-    raise InputFileError(f"is {what}, not a regular file; give a {_kind_name(kind)} file", source=path)
+    name = _kind_name(kind)
+    article = "an" if name[0] in "aeiou" else "a"
+    raise InputFileError(f"is {what}, not a regular file; give {article} {name} file", source=path)
 
 
 def _refuse_oversize(path: Path, size: int, kind: str) -> None:

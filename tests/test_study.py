@@ -239,6 +239,21 @@ def test_a_fifo_is_refused_as_a_fifo_not_as_missing(tmp_path, capsys, in_manifes
     assert ("line 2" in err) == in_manifest
 
 
+@pytest.mark.parametrize("as_glob", [False, True])
+def test_a_scanned_pipe_or_dangling_link_fails_as_a_recording_not_left_out(small_dir, tmp_path, as_glob):
+    import os
+
+    os.mkfifo(small_dir / "pam-c_200kPa_pipe.csv")
+    os.symlink(tmp_path / "gone.csv", small_dir / "pam-c_200kPa_link.csv")
+    source = f"{small_dir}/*.csv" if as_glob else small_dir
+    result = ad.study(source, pattern="{actuator}_{condition}_{trial}.csv", lo=0.2)
+    errors = {Path(r["entry"]["file"]).name: r["error"] for r in result.records if r["status"] != "ok"}
+    assert set(errors) == {"pam-c_200kPa_pipe.csv", "pam-c_200kPa_link.csv"}
+    assert "named pipe (FIFO), not a regular file; give an input file" in errors["pam-c_200kPa_pipe.csv"]
+    assert f"symbolic link to a missing file ({tmp_path / 'gone.csv'})" in errors["pam-c_200kPa_link.csv"]
+    assert sum(r["status"] == "ok" for r in result.records) == len(result.records) - 2
+
+
 def test_a_failed_group_names_its_failed_criteria(small_dir, tmp_path):
     result = ad.study(small_dir, pattern="{actuator}_{condition}_{trial}.csv", lo=0.2)
     table = result.presentation()[0]

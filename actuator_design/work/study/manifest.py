@@ -14,6 +14,9 @@ Every rig file in a directory (recursively) or matched by a glob, in sorted orde
 from a path pattern over the path relative to the directory (or the glob's fixed prefix), e.g.
 ``{actuator}/{condition}/{trial}.csv`` or ``{actuator}_{condition}_{trial}.csv``; each ``{name}``
 matches one or more characters other than ``/``. Without a pattern the actuator is the file's stem.
+Every entry with a rig suffix that is not a directory is a recording: a named pipe, a device or a
+symbolic link to a missing file among them fails as a recording, with its reason, instead of being
+left out unseen.
 """
 
 from __future__ import annotations
@@ -193,10 +196,10 @@ def find_entries(source, pattern: str | None = None) -> list[StudyEntry]:
                                   "or a glob", source=path)
         return read_manifest(path)
     if path.is_dir():
-        files = sorted(p for p in path.rglob("*") if p.is_file() and p.suffix.lower() in RIG_SUFFIXES)
+        files = sorted(p for p in path.rglob("*") if p.suffix.lower() in RIG_SUFFIXES and not p.is_dir())
         base = path
     elif glob.has_magic(text):
-        files = sorted(Path(p) for p in glob.glob(text, recursive=True) if Path(p).is_file())
+        files = sorted(Path(p) for p in glob.glob(text, recursive=True) if not Path(p).is_dir())
         prefix = re.split(r"[*?\[]", text, maxsplit=1)[0]
         base = Path(prefix) if prefix.endswith("/") else Path(prefix).parent
     else:
