@@ -252,6 +252,24 @@ def test_a_scanned_pipe_or_dangling_link_fails_as_a_recording_not_left_out(small
     assert "named pipe (FIFO), not a regular file; give an input file" in errors["pam-c_200kPa_pipe.csv"]
     assert f"symbolic link to a missing file ({tmp_path / 'gone.csv'})" in errors["pam-c_200kPa_link.csv"]
     assert sum(r["status"] == "ok" for r in result.records) == len(result.records) - 2
+    unscored = [g for g in result.groups if g.score is None]
+    assert {g.actuator for g in unscored} == {"pam-c"} and result.groups[-1].score is None  # ranked last
+
+
+def test_an_unscored_group_has_no_rank_and_no_verdict_in_every_face(small_dir, tmp_path):
+    (small_dir / "pam-z_200kPa_broken.csv").write_text("time [s],length [mm],force [N]\n0,200,1\n0.001,200,1\n",
+                                                      encoding="utf-8")
+    result = ad.study(small_dir, pattern="{actuator}_{condition}_{trial}.csv", lo=0.2)
+    data = next(g for g in result.to_dict()["groups"] if g["actuator"] == "pam-z")
+    ranking = result.ranking().set_index("actuator").loc["pam-z"]
+    rows = result.to_frame().query("level == 'group' and actuator == 'pam-z'")
+    text = next(row for row in result.presentation()[0].rows if row[1] == "pam-z")
+    assert data["rank"] is None and data["verdict"] is None and data["score"] is None and data["error"]
+    assert pd.isna(ranking["rank"]) and pd.isna(ranking["verdict"]) and ranking["error"] == data["error"]
+    assert rows["rank"].isna().all() and (rows["error"] == data["error"]).all()
+    assert text[0] == "—" and text[4] == "not assessed" and text[-1] == data["error"]
+    scored = [g["rank"] for g in result.to_dict()["groups"] if g["score"] is not None]
+    assert scored == list(range(1, len(scored) + 1))
 
 
 def test_a_failed_group_names_its_failed_criteria(small_dir, tmp_path):

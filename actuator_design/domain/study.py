@@ -15,6 +15,9 @@ from actuator_design.domain.presentation import Line, Reporting, Table
 
 SCHEMA_VERSION = 1
 _VERDICT_ORDER = {"pass": 0, "incomplete": 1, "fail": 2}
+#: The verdict column of a group no score was reached for (no recording gave points, or its fit failed);
+#: ``None`` in the data (``to_dict``, ``ranking``), its error beside it.
+NOT_ASSESSED = "not assessed"
 #: Columns of the tidy table, in order (units in brackets, SI).
 COLUMNS = ("level", "actuator", "condition", "label", "file", "sha256", "status", "error", "cached",
            "seconds [s]", "trial", "protocol", "role", "part", "n", "length [m]", "force [N]",
@@ -137,8 +140,8 @@ class StudyResult(Reporting):
         import pandas as pd
 
         rows = [row for record in self.records for row in _file_rows(record)]
-        for rank, group in enumerate(self.groups, start=1):
-            rows.extend(group.part_rows(rank if group.score is not None else None))
+        for rank, group in self._ranked():
+            rows.extend(group.part_rows(rank))
         frame = pd.DataFrame(rows, columns=list(COLUMNS))
         frame["cached"] = frame["cached"].astype("boolean")
         for column in ("n", "rank"):
@@ -149,10 +152,17 @@ class StudyResult(Reporting):
         """One row per group, best first: rank, actuator, condition, files, verdict, score, error."""
         import pandas as pd
 
-        return pd.DataFrame([{"rank": i, "actuator": g.actuator, "condition": g.condition, "files": g.files,
-                              "verdict": g.score.verdict if g.score else None,
-                              "score": float(g.score.score) if g.score else None, "error": g.error}
-                             for i, g in enumerate(self.groups, start=1)])
+        frame = pd.DataFrame([{"rank": rank, "actuator": g.actuator, "condition": g.condition, "files": g.files,
+                               "verdict": g.score.verdict if g.score else None,
+                               "score": float(g.score.score) if g.score else None, "error": g.error}
+                              for rank, g in self._ranked()])
+        if len(frame):
+            frame["rank"] = frame["rank"].astype("Int64")
+        return frame
+
+    def _ranked(self):
+        """``(rank, group)`` best first; a group without a score has no rank (None)."""
+        return [(i if g.score is not None else None, g) for i, g in enumerate(self.groups, start=1)]
 
     def to_dict(self) -> dict:
         """The study as JSON-able data (what ``study --json`` prints, with ``schema_version``)."""
@@ -160,17 +170,17 @@ class StudyResult(Reporting):
                 "recordings": len(self.records), "failed": [{"file": r["entry"]["file"], "error": r["error"]}
                                                             for r in self.failed],
                 "cached": sum(bool(r.get("cached")) for r in self.records),
-                "groups": [dict(rank=i, actuator=g.actuator, condition=g.condition, files=g.files,
+                "groups": [dict(rank=rank, actuator=g.actuator, condition=g.condition, files=g.files,
                                 verdict=g.score.verdict if g.score else None,
                                 score=float(g.score.score) if g.score else None, error=g.error,
                                 fit=g.fit.to_dict() if g.fit is not None else None)
-                           for i, g in enumerate(self.groups, start=1)]}
+                           for rank, g in self._ranked()]}
 
     def presentation(self):
         """The ranking table and the failures, for the terminal and notebooks."""
-        rows = tuple((str(i), g.actuator, g.condition or "—", str(g.files),
-                      g.score.verdict if g.score else "fail", f"{g.score.score:.1f}" if g.score else "—",
-                      g.error or _failed_criteria(g.score)) for i, g in enumerate(self.groups, start=1))
+        rows = tuple((str(rank) if rank else "—", g.actuator, g.condition or "—", str(g.files),
+                      g.score.verdict if g.score else NOT_ASSESSED, f"{g.score.score:.1f}" if g.score else "—",
+                      g.error or _failed_criteria(g.score)) for rank, g in self._ranked())
         cached = sum(bool(r.get("cached")) for r in self.records)
         items = [Table(f"Study: {len(self.records)} recordings, {len(self.groups)} groups, envelope {self.envelope}",
                        ("rank", "actuator", "condition", "files", "verdict", "score", "failed criteria or error"),
