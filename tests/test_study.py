@@ -279,3 +279,42 @@ def test_a_failed_group_names_its_failed_criteria(small_dir, tmp_path):
     for group, row in zip(result.groups, table.rows):
         if group.score is not None and group.score.failures:
             assert row[-1] == ", ".join(c.name for c in group.score.failures)
+
+
+def _with_lo(manifest, lo_mm) -> None:
+    """Add a ``lo_mm`` column to ``manifest``: ``lo_mm(actuator, line)`` gives each cell."""
+    lines = manifest.read_text(encoding="utf-8").splitlines()
+    rows = [f"{lines[0]},lo_mm"] + [f"{row},{lo_mm(row.split(',')[1], n)}" for n, row in enumerate(lines[1:], start=2)]
+    manifest.write_text("\n".join(rows) + "\n", encoding="utf-8")
+
+
+def test_a_manifest_gives_each_group_its_own_lo(tmp_path):
+    manifest, rows = write_study(tmp_path / "rigs", repeats=1, actuators=("pam-a", "pam-b"))
+    study_wide = ad.study(manifest, lo=LO_M)
+    _with_lo(manifest, lambda actuator, n: "250" if actuator == "pam-a" else "")
+    mixed = _groups(ad.study(manifest, lo=LO_M))
+    only_a = tmp_path / "rigs" / "only_a.csv"
+    only_a.write_text("file,actuator,condition,trial\n" + "".join(
+        f"{r['file']},{r['actuator']},{r['condition']},{r['trial']}\n" for r in rows if r["actuator"] == "pam-a"),
+        encoding="utf-8")
+    at_250 = _groups(ad.study(only_a, lo=0.25))
+    pam_a = mixed.loc[["pam-a"]]
+    assert (pam_a["lo [m]"].dropna() == 0.25).all()
+    pd.testing.assert_frame_equal(pam_a[FITTED], at_250[FITTED], check_exact=True)
+    pd.testing.assert_frame_equal(mixed.loc[["pam-b"]][FITTED], _groups(study_wide).loc[["pam-b"]][FITTED],
+                                  check_exact=True)
+
+
+@pytest.mark.parametrize("cell, text", [
+    (lambda a, n: "abc", "lo_mm 'abc' is not a positive length"),
+    (lambda a, n: "-5", "lo_mm '-5' is not a positive length"),
+    (lambda a, n: "nan", "lo_mm 'nan' is not a positive length"),
+    (lambda a, n: "210" if n == 5 else "200", "lo_mm 210 differs from the 200 given for the group"),
+])
+def test_a_bad_or_conflicting_lo_is_refused_naming_the_line(tmp_path, capsys, cell, text):
+    manifest, _ = write_study(tmp_path / "rigs", repeats=1, actuators=("pam-a",))
+    _with_lo(manifest, cell)
+    assert main(["study", str(manifest), "-o", str(tmp_path / "out")]) == 3
+    err = capsys.readouterr().err
+    assert text in err and err.count("\n") == 1 and ("line 5" in err and "at line 4" in err if "differs" in text else "line 2" in err)
+    assert not (tmp_path / "out").exists()

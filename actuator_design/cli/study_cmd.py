@@ -50,7 +50,7 @@ def _progress(quiet: bool):
 
 def command(
     sources: List[str] = typer.Argument(..., metavar="SOURCE...",
-                                        help="A manifest (.csv or .toml: file, actuator, condition, trial), a "
+                                        help="A manifest (.csv or .toml: file, actuator, condition, trial, lo_mm), a "
                                              "directory or a quoted glob of rig recordings."),
     pattern: Optional[str] = typer.Option(None, "--pattern", metavar="PATTERN",
                                           help="Labels from paths of a directory or glob, e.g. "

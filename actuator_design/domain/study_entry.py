@@ -22,6 +22,8 @@ class StudyEntry:
         The recording's label within its group (a protocol and repeat, e.g. ``isometric-2``).
     line : int or None
         Line of the manifest the entry came from (for messages), None for directories and globs.
+    lo_m : float or None
+        The actuator's Lo [m] for this recording's group (the manifest's ``lo_mm``); None: the study's.
     """
 
     file: str
@@ -29,6 +31,7 @@ class StudyEntry:
     condition: str = ""
     trial: str = ""
     line: int | None = None
+    lo_m: float | None = None
 
     @property
     def group(self) -> tuple[str, str]:

@@ -3,10 +3,12 @@
 Manifest
 --------
 A CSV with a header row, or a TOML file of ``[[recording]]`` tables, with the keys ``file``
-(required; relative to the manifest), ``actuator`` (required), ``condition`` and ``trial``. The
-recordings are checked before any work starts: an unknown column, a missing file, a file listed
-twice or an id ``(actuator, condition, trial)`` given twice is a :class:`ValidationError` naming the
-manifest line.
+(required; relative to the manifest), ``actuator`` (required), ``condition``, ``trial`` and ``lo_mm``
+(the group's Lo [mm], the length the force-length curve is normalized at: actuators of different
+lengths in one study; an empty cell takes the study's Lo). The recordings are checked before any work
+starts: an unknown column, a missing file, a file listed twice, an id ``(actuator, condition,
+trial)`` given twice, an ``lo_mm`` that is not a positive length, or two Lo for one group is a
+:class:`ValidationError` naming the manifest line.
 
 Directories and globs
 ---------------------
@@ -24,6 +26,7 @@ from __future__ import annotations
 import csv
 import glob
 import io
+import math
 import re
 from pathlib import Path
 
@@ -31,7 +34,7 @@ from actuator_design.domain.study_entry import StudyEntry
 from actuator_design.errors import InputFileError, ValidationError
 from actuator_design.inputs import checked_input, load_toml, read_input_bytes
 
-COLUMNS = ("file", "actuator", "condition", "trial")
+COLUMNS = ("file", "actuator", "condition", "trial", "lo_mm")
 REQUIRED = ("file", "actuator")
 #: Suffixes of rig files a directory contributes (manifests and outputs in it are not recordings).
 RIG_SUFFIXES = (".ddf", ".csv", ".tsv", ".txt", ".tdms", ".xlsx", ".parquet")
@@ -130,7 +133,7 @@ def read_manifest(path) -> list[StudyEntry]:
             raise InputFileError(f"recording {record['file']!r} not found; fix the path (relative to the "
                                  "manifest) or remove the line", source=path, where=where)
         entry = StudyEntry(str(file), record["actuator"], record.get("condition", ""), record.get("trial", ""),
-                           line)
+                           line, _lo_m(record.get("lo_mm", ""), path, where))
         for seen, key, what in ((files, str(file), f"file {record['file']!r}"),
                                 (ids, (entry.actuator, entry.condition, entry.trial),
                                  f"id (actuator {entry.actuator!r}, condition {entry.condition!r}, "
@@ -142,7 +145,36 @@ def read_manifest(path) -> list[StudyEntry]:
         entries.append(entry)
     if not entries:
         raise ValidationError("the manifest lists no recordings", source=path)
+    _check_group_lo(entries, path)
     return entries
+
+
+def _lo_m(text: str, source, where) -> float | None:
+    """The manifest's ``lo_mm`` cell in m (None when empty)."""
+    if not text.strip():
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value <= 0:
+        raise ValidationError(f"lo_mm {text!r} is not a positive length; give the group's Lo in mm or leave "
+                              "the cell empty", source=source, where=where)
+    return value * 1e-3
+
+
+def _check_group_lo(entries, source) -> None:
+    """Refuse two different Lo for one group (its recordings are fitted together, at one Lo)."""
+    first: dict = {}
+    for entry in entries:
+        if entry.lo_m is None:
+            continue
+        seen = first.setdefault(entry.group, entry)
+        if seen.lo_m != entry.lo_m:
+            raise ValidationError(
+                f"lo_mm {entry.lo_m * 1e3:g} differs from the {seen.lo_m * 1e3:g} given for the group "
+                f"(actuator {entry.actuator!r}, condition {entry.condition!r}) at line {seen.line}; a group's "
+                "recordings are fitted at one Lo", source=source, where=f"line {entry.line}")
 
 
 def _pattern_regex(pattern: str) -> re.Pattern:

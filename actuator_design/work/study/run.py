@@ -6,13 +6,15 @@ Stages, on the pipeline's own (:mod:`actuator_design.work.bench_fit`, :mod:`actu
    (:mod:`.distributed`); a failure is recorded with its error and the study goes on; finished records
    are reused from the resume cache (:mod:`.cache`);
 2. **per group** (an actuator at a condition): the points of its recordings, in study order, pooled
-   into one fit from merged sufficient statistics
+   into one fit (at the group's Lo when the manifest gives one, else the study's) from merged sufficient statistics
    (:func:`~actuator_design.work.bench_fit.fit_point_sets`), the fit's candidate scored against the
    envelope (:func:`~actuator_design.work.pipeline.score`);
 3. the groups ranked by score.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 from actuator_design.domain.study import GroupResult, StudyResult
 from actuator_design.errors import ActuatorDesignError
@@ -64,6 +66,12 @@ def _records(entries, options, cache: RecordCache, progress, workers, scheduler)
         for record in map_batches([entries[i] for i in pending], options, workers=workers, scheduler=scheduler):
             finish(where[record["entry"]["file"]], record)
     return records
+
+
+def _group_options(entries, options: PipelineOptions) -> PipelineOptions:
+    """``options`` with the group's own Lo when its manifest lines give one (``lo_mm``)."""
+    lo = next((e.lo_m for e in entries if e.lo_m is not None), None)
+    return options if lo is None else dataclasses.replace(options, fit=dataclasses.replace(options.fit, lo_m=lo))
 
 
 def _group(actuator, condition, records, options, envelope) -> GroupResult:
@@ -118,9 +126,10 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
     records = _records(entries, options, RecordCache(cache_dir, options_key(options)), progress, workers, scheduler)
     members: dict = {}
     for entry, record in zip(entries, records):
-        members.setdefault(entry.group, []).append(record)
+        members.setdefault(entry.group, []).append((entry, record))
     envelope = options.envelope.resolve()
-    groups = [_group(actuator, condition, recs, options, envelope) for (actuator, condition), recs in members.items()]
+    groups = [_group(actuator, condition, [r for _, r in pairs], _group_options([e for e, _ in pairs], options),
+                     envelope) for (actuator, condition), pairs in members.items()]
     return StudyResult(tuple(records), tuple(sorted(groups, key=GroupResult.sort_key)), envelope.name)
 
 
