@@ -318,3 +318,24 @@ def test_a_bad_or_conflicting_lo_is_refused_naming_the_line(tmp_path, capsys, ce
     err = capsys.readouterr().err
     assert text in err and err.count("\n") == 1 and ("line 5" in err and "at line 4" in err if "differs" in text else "line 2" in err)
     assert not (tmp_path / "out").exists()
+
+
+def test_a_relabelled_or_moved_recording_reuses_its_cached_extraction_under_its_new_labels(tmp_path):
+    root = tmp_path / "rigs"
+    manifest, rows = write_study(root, repeats=1, actuators=("pam-a",))
+    cache = tmp_path / "cache"
+    ad.study(manifest, lo=LO_M, cache=cache)
+    moved = root / "moved" / rows[0]["file"]
+    moved.parent.mkdir()
+    (root / rows[0]["file"]).rename(moved)
+    text = manifest.read_text(encoding="utf-8").replace(rows[0]["file"], f"moved/{rows[0]['file']}", 1)
+    manifest.write_text(text.replace("pam-a,", "unit-7,"), encoding="utf-8")
+    resumed = ad.study(manifest, lo=LO_M, cache=cache)
+    fresh = ad.study(manifest, lo=LO_M)
+    assert all(r["cached"] for r in resumed.records)
+    assert [r["entry"] for r in resumed.records] == [r["entry"] for r in fresh.records]
+    assert {r["entry"]["actuator"] for r in resumed.records} == {"unit-7"}
+    assert [p["source"] for r in resumed.records for p in r["points"]] == \
+        [p["source"] for r in fresh.records for p in r["points"]]
+    assert str(moved) in {p["source"] for p in resumed.records[0]["points"]}
+    pd.testing.assert_frame_equal(_groups(resumed)[FITTED], _groups(fresh)[FITTED], check_exact=True)

@@ -30,15 +30,23 @@ class RecordCache:
     def _path(self, sha256: str) -> Path:
         return self.directory / f"{record_key(sha256, self.digest)}.json"
 
-    def load(self, sha256: str | None):
-        """The cached record of a recording with this digest, or None (also for an unreadable entry)."""
+    def load(self, sha256: str | None, entry=None):
+        """The cached record of a recording with this digest, or None (also for an unreadable entry).
+
+        With ``entry`` (the :class:`~actuator_design.domain.study_entry.StudyEntry` now asking), the
+        record carries that entry's file and labels, and its points name that file: the cache is keyed
+        by content, so a relabelled, moved or copied recording reuses its extraction. A failed record
+        whose file has moved is not reused (its error names the old path; failures are cheap to redo).
+        """
         if self.directory is None or sha256 is None:
             return None
         try:
             record = json.loads(self._path(sha256).read_text(encoding="utf-8"))
         except (OSError, ValueError):
             return None
-        return record if isinstance(record, dict) and record.get("sha256") == sha256 else None
+        if not isinstance(record, dict) or record.get("sha256") != sha256:
+            return None
+        return record if entry is None else _relabelled(record, entry)
 
     def store(self, record: dict) -> None:
         """Write a finished record (failed ones too: an unchanged bad file is not read again)."""
@@ -48,6 +56,16 @@ class RecordCache:
 
         ensure_output_dir(self.directory)
         write_text_atomic(self._path(record["sha256"]), record_json(record))
+
+
+def _relabelled(record: dict, entry) -> dict | None:
+    """``record`` for ``entry``: its entry and point sources replaced (see :meth:`RecordCache.load`)."""
+    moved = record.get("entry", {}).get("file") != entry.file
+    if moved and record.get("status") != "ok":
+        return None
+    for point in record.get("points", []):
+        point["source"] = entry.file
+    return dict(record, entry=entry.to_dict())
 
 
 __all__ = ["RecordCache"]

@@ -37,7 +37,7 @@ def _records(entries, options, cache: RecordCache, progress, workers, scheduler)
     """Every entry's record, in study order: cached ones reused, the rest computed (``progress`` is
     called with ``(done, total, failed, cached)`` after each)."""
     digests = [_digest(e) for e in entries]
-    records = [cache.load(d) for d in digests]
+    records = [cache.load(d, e) for d, e in zip(digests, entries)]
     for record in records:
         if record is not None:
             record["cached"] = True
