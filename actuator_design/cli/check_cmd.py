@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import List, Optional, Tuple
+from typing import List, Optional
 
 import typer
 
 from actuator_design.cli import options as o
+from actuator_design.cli.option_groups import Given, takes
 from actuator_design.cli.common import JsonOption, console, emit_json
 from actuator_design.cli.present import present
 
@@ -30,16 +30,9 @@ def _ranked(scores):
     return [scores[i] for i in order]
 
 
+@takes("envelope", "compare")
 def command(
     candidates: List[str] = typer.Argument(..., metavar="CANDIDATE...", help="Candidate files (see above)."),
-    envelope: Optional[str] = o.EnvelopeOption,
-    rows: Optional[List[str]] = o.RowsOption,
-    literature: Optional[List[Path]] = o.LiteratureFilesOption,
-    precision: str = o.PrecisionOption,
-    tolerance: float = o.ToleranceOption,
-    min_coverage: float = o.MinCoverageOption,
-    peak_margin: float = o.PeakMarginOption,
-    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
     lo: Optional[float] = typer.Option(None, "--lo", metavar="MM", help="Lo [mm] for dimensional samples."),
     f0: Optional[float] = typer.Option(None, "--f0", metavar="N", help="FLo [N] for dimensional samples."),
     v_lo: Optional[float] = typer.Option(None, "--v-lo", metavar="MM_S", help="VLo [mm/s] for dimensional samples."),
@@ -47,13 +40,11 @@ def command(
     old_f0: Optional[float] = typer.Option(None, "--f0-n", hidden=True, help="Deprecated spelling of --f0."),
     old_v_lo: Optional[float] = typer.Option(None, "--v0-mm-s", hidden=True, help="Deprecated spelling of --v-lo."),
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
-    from actuator_design.work.options import PipelineOptions
     from actuator_design.work.pipeline import check
 
-    options = PipelineOptions(envelope=o.envelope_options(envelope, rows, literature),
-                              compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
-                                                         eccentric_range))
+    options = given.pipeline()
     scales = {"lo_mm": _scale("--lo", lo, "--lo-mm", old_lo), "f0_n": _scale("--f0", f0, "--f0-n", old_f0),
               "v0_mm_s": _scale("--v-lo", v_lo, "--v0-mm-s", old_v_lo)}
     env, scores = check(candidates, options, scales)

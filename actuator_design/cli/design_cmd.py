@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import List, Optional, Tuple
+from typing import Optional
 
 import typer
 
 from actuator_design.cli import options as o
 from actuator_design.cli.common import JsonOption, command_group, console, emit_json
+from actuator_design.cli.option_groups import Given, takes
 
 app = command_group("Design mode: predict an artificial muscle's curves from its construction "
                     "(DESIGN.toml) and search designs that meet the envelope (SPACE.toml).")
@@ -21,23 +22,10 @@ def _print_prediction(out, p) -> None:
     present(out, p.presentation())
 
 
-def _scoring(envelope, rows, literature, precision, tolerance, min_coverage, peak_margin, eccentric_range):
-    """The envelope and comparator settings from the shared scoring flags (as `check` and `report`)."""
-    settings = o.compare_settings(precision, tolerance, min_coverage, peak_margin, eccentric_range)
-    return o.envelope_options(envelope, rows, literature).resolve(), settings
-
-
 @app.command("predict")
+@takes("envelope", "compare")
 def predict(
     design: Path = typer.Argument(..., metavar="DESIGN.toml", help="Design file (see data/README.md)."),
-    envelope: Optional[str] = o.EnvelopeOption,
-    rows: Optional[List[str]] = o.RowsOption,
-    literature: Optional[List[Path]] = o.LiteratureFilesOption,
-    precision: str = o.PrecisionOption,
-    tolerance: float = o.ToleranceOption,
-    min_coverage: float = o.MinCoverageOption,
-    peak_margin: float = o.PeakMarginOption,
-    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
     v_lo: Optional[float] = typer.Option(
         None, "--v-lo", metavar="MM_S",
         help="One common target VLo [mm/s] (as Klute et al. compare variants); default: the design's own "
@@ -46,16 +34,15 @@ def predict(
         False, "--no-simulation",
         help="Only the quasi-steady fast path: do not simulate the bench campaign (releases, holds, valve step)."),
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Predict a design's force-length and force-velocity curves at maximal activation, fit eq (1)/(2)
     to them and score both against the envelope; simulate its bench campaign on the pneumatic rig and
     analyse it as measured data. Exit 0 (the verdicts are in the output), 3 for a bad design file."""
     from actuator_design.work.design.predict import predict_design_file
 
-    env, settings = _scoring(envelope, rows, literature, precision, tolerance, min_coverage, peak_margin,
-                             eccentric_range)
     target = o._positive_mm("--v-lo", v_lo)
-    p = predict_design_file(design, env, settings, v_lo_m_s=target, simulate=not no_simulation)
+    p = predict_design_file(design, given.envelope().resolve(), given.compare(), v_lo_m_s=target, simulate=not no_simulation)
     if as_json:
         emit_json({"prediction": p.to_dict()})
         return
@@ -100,6 +87,7 @@ def _print_search(out, r, written: Path | None) -> None:
 
 
 @app.command("search")
+@takes("envelope", "compare", "dask")
 def search(
     space: Path = typer.Argument(..., metavar="SPACE.toml", help="Search space (see data/README.md)."),
     budget: Optional[int] = typer.Option(None, "--budget", metavar="N",
@@ -108,17 +96,8 @@ def search(
     output: Optional[Path] = typer.Option(None, "-o", "--output", metavar="BEST.toml",
                                           help="Write the best design as a design file."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
-    envelope: Optional[str] = o.EnvelopeOption,
-    rows: Optional[List[str]] = o.RowsOption,
-    literature: Optional[List[Path]] = o.LiteratureFilesOption,
-    precision: str = o.PrecisionOption,
-    tolerance: float = o.ToleranceOption,
-    min_coverage: float = o.MinCoverageOption,
-    peak_margin: float = o.PeakMarginOption,
-    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
-    workers: Optional[int] = o.WorkersOption,
-    scheduler: Optional[str] = o.SchedulerOption,
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Sample a design space, score every design with the vectorized comparator, refine the best
     with Nelder–Mead, and report the best design, its margins, the score's sensitivity to each
@@ -137,9 +116,8 @@ def search(
         raise UsageError(f"--budget {budget} is out of range; sample 16 to 2^30 = {MAX_BUDGET} designs")
     if seed is not None and seed < 0:
         raise UsageError(f"--seed {seed} must be >= 0")
-    o.check_dask(workers, scheduler)
-    env, settings = _scoring(envelope, rows, literature, precision, tolerance, min_coverage, peak_margin,
-                             eccentric_range)
+    workers, scheduler = given.dask()
+    env, settings = given.envelope().resolve(), given.compare()
     spec = load_space(space)
     inputs = [space] + ([Path(spec.base_source)] if spec.base_source else [])
     if output is not None:

@@ -9,21 +9,13 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli import options as o
+from actuator_design.cli.option_groups import Given, takes
 from actuator_design.formatting import activation_text, fmt
 
 
+@takes("rig", "extract")
 def command(
     rigfiles: List[str] = typer.Argument(..., metavar="RIGFILE...", help="Rig files (any format `import` reads)."),
-    protocol: str = o.ProtocolOption,
-    window: Optional[List[str]] = o.WindowOption,
-    at_length: Optional[float] = o.AtLengthOption,
-    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
-    reader: Optional[str] = o.ReaderOption,
-    old_format: Optional[str] = o.OldReaderOption,
-    map_items: Optional[List[str]] = o.MapOption,
-    profile: Optional[Path] = o.ProfileOption,
-    sheet: Optional[str] = o.SheetOption,
     json_out: bool = JsonOption,
     output: Optional[Path] = typer.Option(
         None, "--output", "-o", metavar="points.csv",
@@ -33,6 +25,7 @@ def command(
     strict: bool = typer.Option(False, "--strict",
                                 help="Refuse (exit 3) a point that carries a warning, e.g. an explicit window "
                                      "over an unsteady force."),
+    given: Given = None,
 ) -> None:
     """Extract steady-state points (isometric plateaus, quick-release and ramp velocities) from rig files.
 
@@ -44,18 +37,15 @@ def command(
     trial, protocol, window and diagnostics (noise, drift, passive force).
     The extraction is the one `fit` and `report` run.
     """
-    from actuator_design.cli.rig_options import split_paths_and_map
     from actuator_design.csvcells import frame_to_csv
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.bench_fit import extract_points
     from actuator_design.work.extract import diagnostics_frame, points_frame
     from actuator_design.work.extract.passive import passive_statement
-    from actuator_design.work.options import PipelineOptions
 
-    paths, items = split_paths_and_map(rigfiles, map_items)
-    options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
-                              extract=replace(o.extract_options(protocol, window, at_length, no_passive_subtraction),
-                                              strict=strict))
+    paths = given.paths(rigfiles)
+    pipeline = given.pipeline()
+    options = replace(pipeline, extract=replace(pipeline.extract, strict=strict))
     sidecar = None if output is None else output.with_name(f"{output.stem}.diagnostics{output.suffix or '.csv'}")
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
@@ -67,7 +57,7 @@ def command(
         write_text_atomic(output, frame_to_csv(points_frame(points)))
         write_text_atomic(sidecar, frame_to_csv(diagnostics_frame(points)))
     if json_out:
-        emit_json({"sources": [str(p) for p in paths], "protocol": protocol, "passive_subtraction": passive,
+        emit_json({"sources": [str(p) for p in paths], "protocol": options.extract.protocol, "passive_subtraction": passive,
                    **extraction.to_dict()})
         return
     table, legend = _points_table(points)

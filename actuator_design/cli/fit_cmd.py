@@ -7,37 +7,23 @@ from typing import List, Optional
 
 import typer
 
-from actuator_design.cli import options as o
+from actuator_design.cli.option_groups import Given, takes
 from actuator_design.cli.common import JsonOption, console, emit_json
 from actuator_design.cli.present import present
 
 
+@takes("rig", "extract", "fit")
 def command(
     data: List[str] = typer.Argument(..., metavar="DATA...",
                                      help="Tidy tables of points (CSV or parquet, headers like 'length [mm]', "
                                           "'force [N]', 'velocity [mm/s]', optional 'activation [kPa]', "
                                           "'trial') or rig recordings (any file `import` reads); "
                                           "recordings are extracted to steady-state points first."),
-    law: str = o.LawOption,
-    lo: Optional[float] = o.LoOption,
-    f0: Optional[float] = o.F0Option,
-    v_lo: Optional[float] = o.VLoOption,
-    bounds: str = o.BoundsOption,
-    isometric_below: float = o.IsometricBelowOption,
-    fit_range: Optional[str] = o.RangeOption,
-    protocol: str = o.ProtocolOption,
-    window: Optional[List[str]] = o.WindowOption,
-    at_length: Optional[float] = o.AtLengthOption,
-    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
-    reader: Optional[str] = o.ReaderOption,
-    old_format: Optional[str] = o.OldReaderOption,
-    map_items: Optional[List[str]] = o.MapOption,
-    profile: Optional[Path] = o.ProfileOption,
-    sheet: Optional[str] = o.SheetOption,
     output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="FIT.json",
                                           help="Write the fit as JSON (loadable by `check` and `report`)."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Fit the force-length law (eq 1) and Hill's force-velocity law (eq 2) to bench data.
 
@@ -62,14 +48,10 @@ def command(
     fit is kept and a note says why. Exit codes: 0 ok, 2 usage, 3 bad input, 4 fit failure,
     5 output not written.
     """
-    from actuator_design.cli.rig_options import split_paths_and_map
     from actuator_design.outputs import check_output_path, write_text_atomic
-    from actuator_design.work.options import PipelineOptions
 
-    paths, items = split_paths_and_map(data, map_items)
-    options = PipelineOptions(rig=o.rig_options(o.reader_name(reader, old_format), items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length, no_passive_subtraction),
-                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below, fit_range))
+    paths = given.paths(data)
+    options = given.pipeline()
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
 

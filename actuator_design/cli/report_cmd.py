@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import shlex
 from pathlib import Path
-from typing import List, Optional, Tuple
+from typing import List, Optional
 
 import typer
 
-from actuator_design.cli import options as o
 from actuator_design.cli.common import JsonOption, emit_json
+from actuator_design.cli.option_groups import Given, takes
 
 DEFAULT_DIR = Path("reports")
 
@@ -95,6 +95,7 @@ def _exit(results: list[dict], strict: bool) -> None:
         raise typer.Exit(1)
 
 
+@takes("rig", "extract", "fit", "envelope", "compare")
 def command(
     ctx: typer.Context,
     inputs: List[str] = typer.Argument(..., metavar="INPUT...",
@@ -105,32 +106,10 @@ def command(
                                                "(default: reports/<first input's stem>)."),
     formats: str = FormatOption,
     title: Optional[str] = TitleOption,
-    envelope: Optional[str] = o.EnvelopeOption,
-    rows: Optional[List[str]] = o.RowsOption,
-    literature: Optional[List[Path]] = o.LiteratureFilesOption,
-    precision: str = o.PrecisionOption,
-    tolerance: float = o.ToleranceOption,
-    min_coverage: float = o.MinCoverageOption,
-    peak_margin: float = o.PeakMarginOption,
-    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
-    law: str = o.LawOption,
-    lo: Optional[float] = o.LoOption,
-    f0: Optional[float] = o.F0Option,
-    v_lo: Optional[float] = o.VLoOption,
-    bounds: str = o.BoundsOption,
-    isometric_below: float = o.IsometricBelowOption,
-    fit_range: Optional[str] = o.RangeOption,
-    protocol: str = o.ProtocolOption,
-    window: Optional[List[str]] = o.WindowOption,
-    at_length: Optional[float] = o.AtLengthOption,
-    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
-    reader: Optional[str] = o.ReaderOption,
-    map_items: Optional[List[str]] = o.MapOption,
-    profile: Optional[Path] = o.ProfileOption,
-    sheet: Optional[str] = o.SheetOption,
     force: bool = typer.Option(False, "--force", help="Replace existing report files."),
     strict: bool = StrictOption,
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Write a design report (self-contained HTML and PDF) for one candidate actuator.
 
@@ -143,17 +122,8 @@ def command(
     assessment (and nothing else) on stdout. Exit codes: 0 written, 1 verdict not pass with --strict,
     2 usage, 3 bad input, 4 fit failure, 5 output cannot be written.
     """
-    from actuator_design.cli.rig_options import split_paths_and_map
-    from actuator_design.work.options import PipelineOptions
-
-    paths, items = split_paths_and_map(inputs, map_items)
-    options = PipelineOptions(rig=o.rig_options(reader, items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length, no_passive_subtraction),
-                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below, fit_range),
-                              envelope=o.envelope_options(envelope, rows, literature),
-                              compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
-                                                         eccentric_range),
-                              title=title)
+    paths = given.paths(inputs)
+    options = given.pipeline(title=title)
     base = output
     if base is None:
         from actuator_design.outputs import ensure_output_dir
