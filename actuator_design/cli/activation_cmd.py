@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import List, Optional
+from typing import List
 
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
-from actuator_design.cli.rig_options import (
-    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
-)
+from actuator_design.cli.option_groups import Given, takes
 
 
+@takes("rig")
 def command(
     rigfiles: List[str] = typer.Argument(..., metavar="RIGFILE...",
                                          help="Twitch/tetanus recordings (stim) or pressure steps (activation)."),
@@ -22,19 +19,15 @@ def command(
     drive: str = typer.Option("auto", "--drive", metavar="auto|stim|activation",
                               help="Model input: the stim channel or the activation (valve/pressure command)."),
     max_delay: float = typer.Option(5.0, "--max-delay", metavar="MS", help="Largest delay fitted [ms]."),
-    reader: Optional[str] = ReaderOption,
-    old_format: Optional[str] = OldReaderOption,
-    map_items: Optional[List[str]] = MapOption,
-    profile: Optional[Path] = ProfileOption,
-    sheet: Optional[str] = SheetOption,
     json_out: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Fit activation dynamics to the force rise after stimulation onset and the fall after it ends.
 
     Prints the time constants, the 10-90 % rise and 90-10 % fall of the fitted model, and each against
     the cited skeletal-muscle values (Thelen 2003; MuJoCo's defaults) with both bandwidths.
     """
-    format = reader_name(reader, old_format)
+    format = given.reader()
     from actuator_design.errors import UsageError
     from actuator_design.work.physiology import fit_activation
 
@@ -44,9 +37,10 @@ def command(
         raise UsageError(f"--drive {drive!r} is not auto, stim or activation")
     if not max_delay >= 0:
         raise UsageError(f"--max-delay {max_delay!r} must be 0 or more milliseconds")
-    paths, items = split_paths_and_map(rigfiles, map_items)
+    paths = given.paths(rigfiles)
+    items = given["map_items"]
     result = fit_activation(paths, model=model, drive=drive, max_delay_s=max_delay * 1e-3, format=format,
-                            mapping=items or None, profile=profile_with_sheet(profile, sheet))
+                            mapping=items or None, profile=given.profile())
     if json_out:
         payload = result.to_dict()
         payload.pop("schema_version")

@@ -8,44 +8,39 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.rig_options import (
-    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
-)
-from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
+from actuator_design.cli.option_groups import Given, takes
 
 
+@takes("rig")
 def command(
     arguments: List[str] = typer.Argument(..., metavar="RIGFILE...",
                                           help="Rig files; several become trials 1, 2, ... of one table."),
     output: Path = typer.Option(..., "--output", "-o", metavar="OUT",
                                 help="Tidy table to write: OUT.parquet or OUT.csv."),
-    reader: Optional[str] = ReaderOption,
-    old_format: Optional[str] = OldReaderOption,
-    map_items: Optional[List[str]] = MapOption,
-    profile: Optional[Path] = ProfileOption,
-    sheet: Optional[str] = SheetOption,
     save_profile: Optional[Path] = typer.Option(
         None, "--save-profile", metavar="FILE",
         help="Also write the mapping that was applied as a TOML rig profile, for reuse with --profile."),
     force: bool = typer.Option(False, "--force", help="Replace existing output files."),
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Import rig data into one validated tidy table in SI units (time s, length m, force N, velocity m/s,
     activation in the SI unit of its kind), with provenance metadata. Inputs are never modified or
     overwritten; outputs are written atomically."""
-    format = reader_name(reader, old_format)
+    format = given.reader()
     from actuator_design.errors import UsageError
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.rigs.bench import import_to_file
     from actuator_design.work.rigs.mapping import profile_to_toml
 
-    paths, items = split_paths_and_map(arguments, map_items)
+    paths = given.paths(arguments)
+    items = given["map_items"]
     if not paths:
         raise UsageError("give at least one rig file to import")
     if save_profile is not None:
-        inputs = paths + ([profile] if profile else []) + [output]
+        inputs = paths + ([given["profile"]] if given["profile"] else []) + [output]
         check_output_path(save_profile, inputs=inputs, force=force)
-    rig_profile = profile_with_sheet(profile, sheet)
+    rig_profile = given.profile()
     result = import_to_file(paths, output, format=format, mapping=items or None, profile=rig_profile,
                             force=force)
     if save_profile is not None:

@@ -2,39 +2,33 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import List, Optional
+from typing import List
 
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.rig_options import (
-    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
-)
-from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
+from actuator_design.cli.option_groups import Given, takes
 from actuator_design.formatting import fmt, labelled_values_text
 
 
+@takes("rig")
 def command(
     arguments: List[str] = typer.Argument(..., metavar="RIGFILE", help="The rig file to inspect."),
-    reader: Optional[str] = ReaderOption,
-    old_format: Optional[str] = OldReaderOption,
-    map_items: Optional[List[str]] = MapOption,
-    profile: Optional[Path] = ProfileOption,
-    sheet: Optional[str] = SheetOption,
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Show the detected format, channels with units, sample rate, duration, protocol and the mapping
     that import would apply. Nothing is written; the file is not modified."""
-    format = reader_name(reader, old_format)
+    format = given.reader()
     from actuator_design.errors import UsageError
     from actuator_design.work.rigs import inspect_rig
 
-    paths, items = split_paths_and_map(arguments, map_items)
+    paths = given.paths(arguments)
+    items = given["map_items"]
     if len(paths) != 1:
         raise UsageError(f"inspect takes one rig file, got {len(paths)}: "
                          f"{', '.join(str(p) for p in paths) or 'none'}")
-    rig_profile = profile_with_sheet(profile, sheet)
+    rig_profile = given.profile()
     info = inspect_rig(paths[0], format=format, mapping=items or None, profile=rig_profile)
     if as_json:
         emit_json({"inspect": info})

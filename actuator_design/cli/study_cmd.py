@@ -5,11 +5,11 @@ from __future__ import annotations
 import shlex
 import sys
 from pathlib import Path
-from typing import List, Optional, Tuple
+from typing import List, Optional
 
 import typer
 
-from actuator_design.cli import options as o
+from actuator_design.cli.option_groups import Given, takes
 from actuator_design.cli.common import JsonOption, console, emit_json
 from actuator_design.cli.present import present
 
@@ -48,6 +48,7 @@ def _progress(quiet: bool):
     return bar, update
 
 
+@takes("rig", "extract", "fit", "envelope", "compare", "dask")
 def command(
     sources: List[str] = typer.Argument(..., metavar="SOURCE...",
                                         help="A manifest (.csv or .toml: file, actuator, condition, trial, lo_mm), a "
@@ -60,36 +61,12 @@ def command(
                                      "resume cache (.study-cache)."),
     formats: str = typer.Option("parquet,csv,html,pdf", "--format", metavar="FORMATS",
                                 help="Outputs, comma-separated: parquet, csv, html, pdf."),
-    workers: Optional[int] = o.WorkersOption,
-    scheduler: Optional[str] = o.SchedulerOption,
     resume: bool = typer.Option(True, "--resume/--no-resume",
                                 help="Reuse finished recordings from the cache (keyed by SHA-256 and options)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
-    envelope: Optional[str] = o.EnvelopeOption,
-    rows: Optional[List[str]] = o.RowsOption,
-    literature: Optional[List[Path]] = o.LiteratureFilesOption,
-    precision: str = o.PrecisionOption,
-    tolerance: float = o.ToleranceOption,
-    min_coverage: float = o.MinCoverageOption,
-    peak_margin: float = o.PeakMarginOption,
-    eccentric_range: Optional[Tuple[float, float]] = o.EccentricRangeOption,
-    law: str = o.LawOption,
-    lo: Optional[float] = o.LoOption,
-    f0: Optional[float] = o.F0Option,
-    v_lo: Optional[float] = o.VLoOption,
-    bounds: str = o.BoundsOption,
-    isometric_below: float = o.IsometricBelowOption,
-    fit_range: Optional[str] = o.RangeOption,
-    protocol: str = o.ProtocolOption,
-    window: Optional[List[str]] = o.WindowOption,
-    at_length: Optional[float] = o.AtLengthOption,
-    no_passive_subtraction: bool = o.NoPassiveSubtractionOption,
-    reader: Optional[str] = o.ReaderOption,
-    map_items: Optional[List[str]] = o.MapOption,
-    profile: Optional[Path] = o.ProfileOption,
-    sheet: Optional[str] = o.SheetOption,
     force: bool = typer.Option(False, "--force", help="Replace existing output files."),
     as_json: bool = JsonOption,
+    given: Given = None,
 ) -> None:
     """Import, extract, fit and check every recording of a study, pooled per actuator and condition.
 
@@ -102,17 +79,11 @@ def command(
     2 usage (also --workers/--scheduler without the [dask] extra), 3 bad manifest (before any work),
     5 output not written.
     """
-    from actuator_design.work.options import PipelineOptions
     from actuator_design.work.study.manifest import check_distinct, find_entries
 
     wanted = _formats(formats)
-    options = PipelineOptions(rig=o.rig_options(reader, map_items, profile, sheet),
-                              extract=o.extract_options(protocol, window, at_length, no_passive_subtraction),
-                              fit=o.fit_options(law, lo, f0, v_lo, bounds, isometric_below, fit_range),
-                              envelope=o.envelope_options(envelope, rows, literature),
-                              compare=o.compare_settings(precision, tolerance, min_coverage, peak_margin,
-                                                         eccentric_range))
-    o.check_dask(workers, scheduler)
+    options = given.pipeline()
+    workers, scheduler = given.dask()
     entries = [entry for source in sources for entry in find_entries(source, pattern)]
     check_distinct(entries)
     from actuator_design.report.study_outputs import check_study_outputs, write_study_outputs

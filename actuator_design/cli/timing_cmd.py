@@ -8,10 +8,7 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
-from actuator_design.cli.rig_options import (
-    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
-)
+from actuator_design.cli.option_groups import Given, takes
 
 
 def set_points(text: str, option: str) -> tuple[float, ...]:
@@ -27,35 +24,33 @@ def set_points(text: str, option: str) -> tuple[float, ...]:
     return values
 
 
+@takes("rig")
 def command(
     rigfiles: List[str] = typer.Argument(..., metavar="RIGFILE...", help="Rig files with force and stim."),
     rise: str = typer.Option("10,90", "--rise", metavar="P1,P2,...", help="Rising set points [%]."),
     relax: str = typer.Option("90,50", "--relax", metavar="P1,P2,...", help="Relaxing set points [%]."),
-    reader: Optional[str] = ReaderOption,
-    old_format: Optional[str] = OldReaderOption,
-    map_items: Optional[List[str]] = MapOption,
-    profile: Optional[Path] = ProfileOption,
-    sheet: Optional[str] = SheetOption,
     json_out: bool = JsonOption,
     output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="timing.csv",
                                           help="Write one row per trial and point as CSV."),
     force: bool = typer.Option(False, "--force", help="Replace an existing output file."),
+    given: Given = None,
 ) -> None:
     """Time each twitch or tetanus: stimulus, peak, rising and relaxing set points (workloopR's definitions).
 
     Times are on the recording's clock (first sample at 0 s) and on workloopR's, which counts samples
     from 1 (one sample later). A tetanus also gets its relaxation after the stimulus ends.
     """
-    format = reader_name(reader, old_format)
+    format = given.reader()
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.physiology import isometric_timing
 
     rise_points, relax_points = set_points(rise, "--rise"), set_points(relax, "--relax")
-    paths, items = split_paths_and_map(rigfiles, map_items)
+    paths = given.paths(rigfiles)
+    items = given["map_items"]
     if output is not None:
         check_output_path(output, inputs=paths, force=force)
     result = isometric_timing(paths, rise_points, relax_points, format=format, mapping=items or None,
-                              profile=profile_with_sheet(profile, sheet))
+                              profile=given.profile())
     if output is not None:
         write_text_atomic(output, result.to_frame().to_csv(index=False, lineterminator="\n"))
     if json_out:

@@ -8,10 +8,7 @@ from typing import List, Optional
 import typer
 
 from actuator_design.cli.common import JsonOption, console, emit_json
-from actuator_design.cli.options import OldReaderOption, ReaderOption, reader_name
-from actuator_design.cli.rig_options import (
-    MapOption, ProfileOption, SheetOption, profile_with_sheet, split_paths_and_map,
-)
+from actuator_design.cli.option_groups import Given, takes
 
 
 def cycle_range(text: Optional[str]) -> Optional[list[int]]:
@@ -33,6 +30,7 @@ def cycle_range(text: Optional[str]) -> Optional[list[int]]:
     return cycles
 
 
+@takes("rig")
 def command(
     rigfiles: List[str] = typer.Argument(..., metavar="RIGFILE...", help="Work-loop recordings."),
     cycles: str = typer.Option("lo", "--cycles", metavar="lo|p2p|t2t",
@@ -43,11 +41,6 @@ def command(
                                               help="Cycle frequency [Hz] (default: the protocol's Sine Wave)."),
     power: str = typer.Option("work-rate", "--power", metavar="work-rate|workloopr",
                               help="Net power: work x frequency (default) or workloopR's filtered mean(F*v)."),
-    reader: Optional[str] = ReaderOption,
-    old_format: Optional[str] = OldReaderOption,
-    map_items: Optional[List[str]] = MapOption,
-    profile: Optional[Path] = ProfileOption,
-    sheet: Optional[str] = SheetOption,
     json_out: bool = JsonOption,
     output: Optional[Path] = typer.Option(None, "--output", "-o", metavar="cycles.csv",
                                           help="Write one row per trial and cycle as CSV."),
@@ -58,13 +51,14 @@ def command(
     figure: Optional[Path] = typer.Option(None, "--figure", metavar="loops.svg|png|pdf",
                                           help="Save force against length per cycle and power against time."),
     force: bool = typer.Option(False, "--force", help="Replace existing output files."),
+    given: Given = None,
 ) -> None:
     """Net work (-closed integral of F dL) and net power of each length cycle, cycles split as workloopR does.
 
     Both powers are always reported; --power chooses which is the net power. Gear ratio and position
     inversion come from the rig profile (gear_ratio and sign of the length and force columns).
     """
-    format = reader_name(reader, old_format)
+    format = given.reader()
     from actuator_design.errors import UsageError
     from actuator_design.outputs import check_output_path, write_text_atomic
     from actuator_design.work.physiology import analyze_work_loops
@@ -74,12 +68,13 @@ def command(
     if power not in ("work-rate", "workloopr"):
         raise UsageError(f"--power {power!r} is not work-rate or workloopr")
     kept = cycle_range(keep)
-    paths, items = split_paths_and_map(rigfiles, map_items)
+    paths = given.paths(rigfiles)
+    items = given["map_items"]
     for path in (output, summary, figure):
         if path is not None:
             check_output_path(path, inputs=paths, force=force)
     result = analyze_work_loops(paths, cycles=cycles, keep=kept, frequency_hz=frequency, power=power, format=format,
-                                mapping=items or None, profile=profile_with_sheet(profile, sheet))
+                                mapping=items or None, profile=given.profile())
     if output is not None:
         write_text_atomic(output, result.to_frame().to_csv(index=False, lineterminator="\n"))
     if summary is not None:
