@@ -139,14 +139,25 @@ def test_interrupted_report_leaves_old_or_new_files_never_partial(report_setup, 
 
 
 def test_a_report_run_is_interrupted_at_the_chosen_moment(report_setup):
-    """Guards the test above against vacuity: half-way through, the run is really interrupted."""
+    """Guards the test above against vacuity: part-way through, the run is really interrupted.
+
+    On a loaded machine one run may be much faster than the setup's and end on its own before the
+    signal lands (a signal after the run has ended is ignored), so the signal is sent ever earlier (at
+    60, 35, then 15 % of the setup's duration); one of the runs must end with the interruption code.
+    """
     candidate, base, new, duration = report_setup
-    process = subprocess.Popen(_cli("report", candidate, "-o", base, "--force"), stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, env=_env())
-    assert _wait_for(lambda: process.poll() is not None, timeout=duration * 0.6, step=0.01) is False
-    process.send_signal(signal.SIGTERM)
-    _, stderr = process.communicate(timeout=120)
-    assert process.returncode == 143, stderr
+    interrupted = []
+    for fraction in (0.6, 0.35, 0.15):
+        process = subprocess.Popen(_cli("report", candidate, "-o", base, "--force"), stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True, env=_env())
+        if _wait_for(lambda: process.poll() is not None, timeout=duration * fraction, step=0.01):
+            continue
+        process.send_signal(signal.SIGTERM)
+        _, stderr = process.communicate(timeout=120)
+        interrupted.append((process.returncode, stderr))
+        if process.returncode == 143:
+            break
+    assert interrupted and interrupted[-1][0] == 143, interrupted
 
 
 def test_concurrent_runs_end_with_one_complete_file(big_table, import_reference, tmp_path):

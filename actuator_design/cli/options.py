@@ -3,8 +3,9 @@
 Every command that reads rig files takes :data:`RIG_OPTIONS`; every command that extracts points
 from recordings also :data:`EXTRACT_OPTIONS`; every command that fits, :data:`FIT_OPTIONS`; every
 command that scores, :data:`ENVELOPE_OPTIONS` and :data:`COMPARE_OPTIONS`; every command that can
-run on Dask, :data:`DASK_OPTIONS` (a test holds the commands to this). Values are given in the units a lab writes (mm, mm/s, N) and converted here, once, into the
-SI option objects of :mod:`actuator_design.work.options`. Library errors name parameters; the
+run on Dask, :data:`DASK_OPTIONS` (a test holds the commands to this); a command takes a group with
+:func:`actuator_design.cli.option_groups.takes`. Values are given in the units a lab writes (mm,
+mm/s, N) and converted here, once, into the SI option objects of :mod:`actuator_design.work.options`. Library errors name parameters; the
 builders here turn them into usage errors naming the flags (exit code 2).
 
 Old spellings kept for one release, with a deprecation note on stderr: ``--format``/``-f`` for the
