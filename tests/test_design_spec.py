@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from actuator_design.domain.design import (
-    MAX_BRAID_ANGLE_DEG, MAX_SUPPLY_PRESSURE_KPA, MIN_REST_FORCE_RATIO, ZERO_FORCE_BRAID_ANGLE_DEG, Design, design_from_mapping, design_to_toml, load_design,
+    MAX_BRAID_ANGLE_DEG, MAX_SONIC_CONDUCTANCE_DM3_S_BAR, MAX_SUPPLY_PRESSURE_KPA, MIN_BRAID_ANGLE_DEG,
+    MIN_REST_FORCE_RATIO, ZERO_FORCE_BRAID_ANGLE_DEG, Design, design_from_mapping, design_to_toml, load_design,
 )
 from actuator_design.errors import InputFileError, ValidationError
 from actuator_design.resources import data_file
@@ -123,6 +124,33 @@ def test_a_supply_beyond_a_pneumatic_drive_is_refused(pressure):
     err = _error(data)
     assert err.where == "field 'drive.max_pressure_kpa'"
     assert "at most 1600 kPa (16 bar" in err.message and f"not {pressure:g} kPa" in err.message
+
+
+@pytest.mark.parametrize("angle, widen", [(0.001, "4.68e+04"), (MIN_BRAID_ANGLE_DEG * (1 - 1e-9), "4.7")])
+def test_a_braid_too_flat_to_widen_as_it_contracts_is_refused(angle, widen):
+    """Contracting to 54.74 deg, a braid widens by sin(54.74 deg)/sin(alpha0): 47,000 times at 0.001 deg."""
+    err = _error(_base(braid_angle_deg=angle))
+    assert err.where == "field 'muscle.braid_angle_deg'"
+    assert f"below {MIN_BRAID_ANGLE_DEG:g}°" in err.message and f"widen {widen} times" in err.message
+    assert math.sin(math.radians(54.7356)) / math.sin(math.radians(0.001)) == pytest.approx(4.68e4, rel=1e-3)
+    assert design_from_mapping(_base(braid_angle_deg=MIN_BRAID_ANGLE_DEG)).muscle.braid_angle_deg == 10.0
+
+
+def test_a_bladder_wall_that_leaves_no_chamber_is_refused():
+    err = _error(_base(bladder_wall_mm=7.0))                # the radius of the 14 mm muscle
+    assert err.where == "field 'muscle.bladder_wall_mm'" and "leaves no chamber in a 14 mm muscle" in err.message
+    assert design_from_mapping(_base(bladder_wall_mm=6.9)).muscle.bladder_wall_mm == 6.9
+
+
+@pytest.mark.parametrize("key, value", [("sonic_conductance_dm3_s_bar", 1e9),
+                                        ("sonic_conductance_dm3_s_bar", MAX_SONIC_CONDUCTANCE_DM3_S_BAR * 1.001),
+                                        ("sonic_conductance_m3_s_pa", 1.001e-6)])
+def test_a_valve_beyond_a_pneumatic_one_is_refused(key, value):
+    data = _base()
+    del data["drive"]["sonic_conductance_dm3_s_bar"]
+    data["drive"][key] = value
+    err = _error(data)
+    assert err.where == f"field 'drive.{key}'" and "beyond a pneumatic valve: at most 100 dm³/(s bar)" in err.message
 
 
 def test_the_highest_pneumatic_supply_is_accepted():

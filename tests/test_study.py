@@ -31,7 +31,7 @@ def archive(tmp_path_factory):
     lines = manifest.read_text(encoding="utf-8")
     for i in range(N_BROKEN):
         name = f"broken_{i}.csv"
-        (root / name).write_text("time [s],length [mm],force [N]\n0,200,1\n0.001,200,1\n", encoding="utf-8")
+        (root / name).write_text(f"time [s],length [mm],force [N]\n0,200,{i}\n0.001,200,{i}\n", encoding="utf-8")
         lines += f"{name},{names[i % 4]},{PRESSURES_KPA[i % 3]} kPa,broken-{i}\n"
     manifest.write_text(lines, encoding="utf-8")
     return manifest
@@ -339,3 +339,26 @@ def test_a_relabelled_or_moved_recording_reuses_its_cached_extraction_under_its_
         [p["source"] for r in fresh.records for p in r["points"]]
     assert str(moved) in {p["source"] for p in resumed.records[0]["points"]}
     pd.testing.assert_frame_equal(_groups(resumed)[FITTED], _groups(fresh)[FITTED], check_exact=True)
+
+
+@pytest.mark.parametrize("in_manifest", [True, False])
+def test_a_copy_of_a_recording_under_another_name_is_refused_before_any_extraction(tmp_path, capsys, monkeypatch,
+                                                                                    in_manifest):
+    from actuator_design.work.study import run
+
+    root = tmp_path / "rigs"
+    manifest, rows = write_study(root, repeats=1, actuators=("pam-a",))
+    copy = root / "pam-a_200kPa_isometric_copy.csv"
+    copy.write_bytes((root / rows[0]["file"]).read_bytes())
+    if in_manifest:
+        manifest.write_text(manifest.read_text(encoding="utf-8") + f"{copy.name},pam-a,200 kPa,isometric-copy\n",
+                            encoding="utf-8")
+    else:
+        manifest.unlink()
+    calls = []
+    monkeypatch.setattr(run, "extract_entry", lambda *a: calls.append(a))
+    assert main(["study", str(manifest if in_manifest else root), "-o", str(tmp_path / "out")]) == 3
+    err = capsys.readouterr().err
+    assert "same content (SHA-256)" in err and err.count("\n") == 1 and not calls
+    assert str(root / rows[0]["file"]) in err and copy.name in err
+    assert (f"line {len(rows) + 2}" in err and "(line 2)" in err) if in_manifest else "line" not in err

@@ -64,6 +64,13 @@ MAX_BRAID_ANGLE_DEG = math.degrees(math.atan(math.sqrt(2.0 / (1.0 + MIN_REST_FOR
 #: valves, fittings and regulators. The drive model is for air (polytropic chamber, ISO 6358 valve); a
 #: hydraulic muscle at several MPa is outside it.
 MAX_SUPPLY_PRESSURE_KPA = 1600.0
+#: Smallest rest braid angle accepted [deg]: contracting to the zero-force angle, a braid widens by
+#: sin(54.74°)/sin(alpha0), 4.7 times at 10°; a woven sleeve widens only a few times its rest
+#: diameter (at 0.001° it would have to widen 47,000 times).
+MIN_BRAID_ANGLE_DEG = 10.0
+#: Largest valve sonic conductance accepted [dm³/(s bar)]: several times the largest common pneumatic
+#: valves; the quasi-steady fast path has no other bound on the speed it predicts.
+MAX_SONIC_CONDUCTANCE_DM3_S_BAR = 100.0
 #: One dm³/(s bar), the catalogue unit of a valve's sonic conductance, in m³/(s Pa).
 DM3_S_BAR = 1e-8
 #: Relative disagreement tolerated when a file gives both braid-geometry pairs.
@@ -193,6 +200,12 @@ class MuscleSpec(_Spec):
                                     "thread_length_mm and turns; give one pair only")
         else:
             angle = self.braid_angle_deg
+        if angle < MIN_BRAID_ANGLE_DEG:
+            widen = math.sin(math.radians(ZERO_FORCE_BRAID_ANGLE_DEG)) / math.sin(math.radians(angle))
+            raise _rule("braid_angle_deg" if pair_angle else "thread_length_mm",
+                        f"the rest braid angle {angle:.6g}° is below {MIN_BRAID_ANGLE_DEG:g}°: contracting, the "
+                        f"braid would widen {widen:.3g} times its rest diameter (a woven sleeve widens a few "
+                        "times); use a steeper braid")
         ratio = float(rest_force_ratio(math.radians(angle)))
         if not ratio >= MIN_REST_FORCE_RATIO:
             field = "braid_angle_deg" if pair_angle else "thread_length_mm"
@@ -201,6 +214,13 @@ class MuscleSpec(_Spec):
             raise _rule(field, f"the rest braid angle {angle:.6g}° is not below {MAX_BRAID_ANGLE_DEG:.2f}° "
                         f"(zero force at {ZERO_FORCE_BRAID_ANGLE_DEG:.2f}°, 3 cos² = 1): {effect}; "
                         "use a flatter braid (smaller angle)")
+        return self
+
+    @model_validator(mode="after")
+    def _lumen(self):
+        if self.bladder_wall_mm * 2e-3 >= self.diameter_m:
+            raise _rule("bladder_wall_mm", f"{_show(self.bladder_wall_mm)} mm leaves no chamber in a "
+                        f"{_show(self.diameter_m * 1e3)} mm muscle (the wall must be thinner than the radius)")
         return self
 
     @property
@@ -283,6 +303,10 @@ class DriveSpec(_Spec):
             raise _rule("sonic_conductance_dm3_s_bar",
                         "give exactly one of sonic_conductance_dm3_s_bar (catalogue unit) and "
                         f"sonic_conductance_m3_s_pa (SI) (given: {', '.join(given) or 'none'})")
+        if self.sonic_conductance > MAX_SONIC_CONDUCTANCE_DM3_S_BAR * DM3_S_BAR:
+            raise _rule(given[0], f"{_show(getattr(self, given[0]))} is beyond a pneumatic valve: at most "
+                        f"{MAX_SONIC_CONDUCTANCE_DM3_S_BAR:g} dm³/(s bar) ({MAX_SONIC_CONDUCTANCE_DM3_S_BAR * DM3_S_BAR:g} "
+                        "m³/(s Pa)), several times the largest common valves")
         return self
 
     @property

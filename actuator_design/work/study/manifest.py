@@ -260,4 +260,26 @@ def check_distinct(entries) -> None:
         seen.add(key)
 
 
-__all__ = ["COLUMNS", "check_distinct", "find_entries", "read_manifest"]
+def check_distinct_content(entries, digests) -> None:
+    """Refuse two recordings with the same content (SHA-256; a copy under another name), before any
+    extraction: pooled, its points would count twice. A digest of None (an unreadable file) is left to
+    fail as a recording.
+
+    Raises
+    ------
+    ValidationError
+        Naming the second file, the first and their manifest lines.
+    """
+    first: dict = {}
+    for entry, digest in zip(entries, digests):
+        if digest is None:
+            continue
+        seen = first.setdefault(digest, entry)
+        if seen is not entry:
+            at = f" (line {seen.line})" if seen.line else ""
+            raise ValidationError(f"has the same content (SHA-256) as {seen.file}{at}: a copy would count its "
+                                  "points twice; give each recording once", source=entry.file,
+                                  where=f"line {entry.line}" if entry.line else None)
+
+
+__all__ = ["COLUMNS", "check_distinct", "check_distinct_content", "find_entries", "read_manifest"]

@@ -20,7 +20,7 @@ from actuator_design.domain.study import GroupResult, StudyResult
 from actuator_design.errors import ActuatorDesignError
 from actuator_design.work.options import PipelineOptions
 from actuator_design.work.study.cache import RecordCache
-from actuator_design.work.study.manifest import check_distinct
+from actuator_design.work.study.manifest import check_distinct, check_distinct_content
 from actuator_design.work.study.records import extract_entry, options_key, point_from_record
 
 
@@ -37,6 +37,7 @@ def _records(entries, options, cache: RecordCache, progress, workers, scheduler)
     """Every entry's record, in study order: cached ones reused, the rest computed (``progress`` is
     called with ``(done, total, failed, cached)`` after each)."""
     digests = [_digest(e) for e in entries]
+    check_distinct_content(entries, digests)
     records = [cache.load(d, e) for d, e in zip(digests, entries)]
     for record in records:
         if record is not None:
@@ -118,7 +119,7 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
     Raises
     ------
     ValidationError
-        Two entries name the same file (before any work).
+        Two entries name the same file, or two files have the same content (before any extraction).
     """
     options = options or PipelineOptions()
     entries = list(entries)
