@@ -131,8 +131,9 @@ def fit(data, *, units: str | None = None, **options):
 
     Parameters
     ----------
-    data : path-like, DataFrame or a sequence of them
-        Tables of points or recordings (extracted first); all are fitted together.
+    data : path-like, DataFrame, Extraction or a sequence of them
+        Tables of points or recordings (extracted first), or the :class:`Extraction` that
+        :func:`extract` returned (its points are fitted as they are); all are fitted together.
     units : {None, "SI"}
         ``"SI"`` when DataFrame columns without units are SI.
     **options
@@ -144,9 +145,17 @@ def fit(data, *, units: str | None = None, **options):
     -------
     FitReport
     """
-    from actuator_design.work.bench_fit import fit_bench
+    from actuator_design.domain.points import Extraction
+    from actuator_design.errors import ParameterError
+    from actuator_design.work.bench_fit import fit_bench, fit_point_sets
 
     opts = _options(**options)
+    items = list(data) if isinstance(data, (list, tuple)) else [data]
+    if items and all(isinstance(item, Extraction) for item in items):
+        return fit_point_sets([list(item.points) for item in items], opts, source="extraction")
+    if any(isinstance(item, Extraction) for item in items):
+        raise ParameterError("data: give extractions alone, or files and DataFrames alone: "
+                             "fit(extract(files)) or fit(files)")
     return fit_bench(_inputs(data, units, opts.rig), opts).fit
 
 

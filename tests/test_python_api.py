@@ -12,7 +12,7 @@ import pytest
 
 import actuator_design as ad
 from actuator_design.cli.main import main
-from actuator_design.errors import UnitError
+from actuator_design.errors import FitError, UnitError
 from actuator_design.resources import data_file
 from report_inputs import write_tidy_table
 
@@ -138,3 +138,32 @@ def test_a_dataframe_is_mapped_as_the_same_csv_is(tmp_path, capsys):
     assert len(api["activation"]["levels"]) == 3 == len(cli["activation"]["levels"])
     assert api["force_length"]["f0_n"] == pytest.approx(cli["force_length"]["f0_n"], rel=1e-12)
     assert api["force_length"]["f0_n"] == pytest.approx(450.0, rel=1e-6)
+
+
+def _fitted(report) -> dict:
+    fl, fv = report.force_length, report.force_velocity.refined
+    return {"k": (fl.k1, fl.k2, fl.k3), "lo": fl.lo_m, "f0": fl.f0_n, "a": fv.a_rel, "b": fv.b_rel, "v0": fv.v0_m_s}
+
+
+@pytest.mark.parametrize("name", ["mckibben_bare", "mckibben_damped"])
+def test_an_extraction_is_fitted_as_its_files_are(name):
+    """fit(extract(files)) is fit(files): the points fitted as extracted (releases already passive-
+    subtracted, which the fit does not repeat); rel 1e-12 for the merge order of the sums."""
+    files = [data_file("bench", f"{name}_isometric.csv"), data_file("bench", f"{name}_quick_release.tdms")]
+    direct, staged = _fitted(ad.fit(files, lo=0.3)), _fitted(ad.fit(ad.extract(files), lo=0.3))
+    for key, value in direct.items():
+        np.testing.assert_allclose(staged[key], value, rtol=1e-12, err_msg=key)
+
+
+def test_an_extraction_mixed_with_files_is_refused():
+    files = [data_file("bench", "mckibben_bare_isometric.csv")]
+    with pytest.raises(ValueError, match="give extractions alone"):
+        ad.fit([ad.extract(files), files[0]])
+
+
+def test_an_lo_given_in_mm_to_python_says_lo_is_in_metres():
+    length = np.linspace(0.16, 0.24, 30)
+    force = 300 * (1 - ((length - 0.2) / 0.1) ** 2)
+    with pytest.raises(FitError) as info:
+        ad.fit_force_length(length, force, lo=200)
+    assert "Lo = 200 m" in str(info.value) and "outside the measured lengths 0.16–0.24 m (lo is in metres" in str(info.value)

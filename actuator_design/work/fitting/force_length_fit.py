@@ -200,8 +200,10 @@ def solve_force_length(stats: SufficientStats, *, lo=None, f0=None, bounds=None,
     f_fit = stats.y_scale * float(e @ phi)
     flo = f0 if f0 is not None else f_fit
     if flo <= 0:
-        raise FitError(f"the fitted force at Lo = {lo:g} is {f_fit:.4g} N, not positive; check the data "
-                       "or pass lo (--lo) and f0 (--f0)", source=source)
+        outside = "" if stats.x_min <= lo <= stats.x_max else (
+            f", outside the measured lengths {stats.x_min:.4g}–{stats.x_max:.4g} m (lo is in metres; --lo in mm)")
+        raise FitError(f"the fitted force at Lo = {lo:g} m is {f_fit:.4g} N, not positive{outside}; check the "
+                       "data or pass lo (--lo) and f0 (--f0)", source=source)
     k = stats.y_scale * (M @ phi) / flo
     l_peak = -k[1] / (2 * k[0]) if k[0] != 0 else math.nan
     f_peak = k[2] - k[1] ** 2 / (4 * k[0]) if k[0] != 0 else math.nan
