@@ -362,3 +362,15 @@ def test_a_copy_of_a_recording_under_another_name_is_refused_before_any_extracti
     assert "same content (SHA-256)" in err and err.count("\n") == 1 and not calls
     assert str(root / rows[0]["file"]) in err and copy.name in err
     assert (f"line {len(rows) + 2}" in err and "(line 2)" in err) if in_manifest else "line" not in err
+
+
+def test_several_mapping_items_may_follow_one_map_as_in_fit(small_dir, tmp_path, capsys):
+    """``--map a=b c=d``: the second item lands among the sources and joins the mapping."""
+    pattern = ["--pattern", "{actuator}_{condition}_{trial}.csv", "--lo", "200", "--json", "--no-resume"]
+    one = ["study", str(small_dir), "--map", "length=length [mm]", "force=force [N]", *pattern]
+    two = ["study", str(small_dir), "--map", "length=length [mm]", "--map", "force=force [N]", *pattern]
+    assert main(one + ["-o", str(tmp_path / "a")]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert main(two + ["-o", str(tmp_path / "b")]) == 0
+    second = json.loads(capsys.readouterr().out)
+    assert [g["fit"] for g in first["groups"]] == [g["fit"] for g in second["groups"]] and first["recordings"] == 12

@@ -82,6 +82,7 @@ def command(
     from actuator_design.work.study.manifest import check_distinct, find_entries
 
     wanted = _formats(formats)
+    sources = [str(p) for p in given.paths(sources)]       # COLUMN=CHANNEL items after --map join it
     options = given.pipeline()
     workers, scheduler = given.dask()
     entries = [entry for source in sources for entry in find_entries(source, pattern)]
