@@ -374,3 +374,18 @@ def test_several_mapping_items_may_follow_one_map_as_in_fit(small_dir, tmp_path,
     assert main(two + ["-o", str(tmp_path / "b")]) == 0
     second = json.loads(capsys.readouterr().out)
     assert [g["fit"] for g in first["groups"]] == [g["fit"] for g in second["groups"]] and first["recordings"] == 12
+
+
+def test_the_summary_tables_give_every_groups_fitted_constants(small_dir):
+    from actuator_design.domain.study import CONSTANT_COLUMNS
+
+    result = ad.study(small_dir, pattern="{actuator}_{condition}_{trial}.csv", lo=0.2)
+    constants = result.presentation()[1]
+    assert constants.columns == CONSTANT_COLUMNS and len(constants.rows) == len(result.groups)
+    for group, row in zip(result.groups, constants.rows):
+        fl, hill = group.fit.force_length, group.fit.force_velocity.refined
+        assert row[1:3] == (group.actuator, group.condition)
+        assert row[3:8] == (f"{fl.lo_m * 1e3:.4g}", f"{fl.f0_n:.4g}", f"{fl.k1:.3f}", f"{fl.k2:.3f}", f"{fl.k3:.3f}")
+        assert row[8:11] == (f"{hill.a_rel:.3f}", f"{hill.b_rel:.3f}", f"{hill.v0_m_s * 1e3:.4g}")
+    html = ad.study(small_dir, pattern="{actuator}_{condition}_{trial}.csv", lo=0.2)._repr_html_()
+    assert "Fitted constants" in html and constants.rows[0][5] in html

@@ -25,6 +25,27 @@ COLUMNS = ("level", "actuator", "condition", "label", "file", "sha256", "status"
            "r2", "verdict", "score", "rank")
 
 
+#: Columns of the fitted-constants table of :meth:`StudyResult.presentation`.
+CONSTANT_COLUMNS = ("rank", "actuator", "condition", "Lo [mm]", "FLo [N]", "k1", "k2", "k3", "a_rel", "b_rel",
+                    "V0 [mm/s]", "points FL / FV")
+
+
+def _constants_row(rank, group) -> tuple:
+    """One row of the constants table: Lo, FLo and eq (1) of the force-length fit, Hill's constants
+    and V0 of the force-velocity fit ("—" for a part not fitted)."""
+    def num(value, spec):
+        return "—" if value is None else format(value, spec)
+
+    fl, fv = group.fit.force_length, group.fit.force_velocity
+    hill = fv.refined if fv is not None else None
+    return (str(rank) if rank else "—", group.actuator, group.condition or "—",
+            num(fl.lo_m * 1e3 if fl else None, ".4g"), num(fl.f0_n if fl else None, ".4g"),
+            *(num(getattr(fl, k) if fl else None, ".3f") for k in ("k1", "k2", "k3")),
+            num(hill.a_rel if hill else None, ".3f"), num(hill.b_rel if hill else None, ".3f"),
+            num(hill.v0_m_s * 1e3 if hill else None, ".4g"),
+            f"{fl.quality.n if fl else 0} / {fv.quality.n if fv else 0}")
+
+
 def _failed_criteria(score) -> str:
     """The names of a group's failed criteria, the reason behind a "fail" (empty without a score)."""
     return ", ".join(c.name for c in score.failures) if score is not None else ""
@@ -177,16 +198,23 @@ class StudyResult(Reporting):
                            for rank, g in self._ranked()]}
 
     def presentation(self):
-        """The ranking table and the failures, for the terminal and notebooks."""
+        """The ranking table, the fitted constants of every group and the failures, for the terminal,
+        notebooks and the summary reports."""
         rows = tuple((str(rank) if rank else "—", g.actuator, g.condition or "—", str(g.files),
                       g.score.verdict if g.score else NOT_ASSESSED, f"{g.score.score:.1f}" if g.score else "—",
                       g.error or _failed_criteria(g.score)) for rank, g in self._ranked())
         cached = sum(bool(r.get("cached")) for r in self.records)
+        scores = [round(float(g.score.score), 1) for g in self.groups if g.score is not None]
+        notes = ([f"{cached} recordings reused from the resume cache"] if cached else []) + (
+            ["groups of equal score keep their study order; their fitted constants below tell them apart"]
+            if len(set(scores)) < len(scores) else [])
         items = [Table(f"Study: {len(self.records)} recordings, {len(self.groups)} groups, envelope {self.envelope}",
                        ("rank", "actuator", "condition", "files", "verdict", "score", "failed criteria or error"),
-                       rows,
-                       caption=f"{cached} recordings reused from the resume cache" if cached else None,
-                       status_column=4)]
+                       rows, caption="; ".join(notes) or None, status_column=4)]
+        fitted = [(rank, g) for rank, g in self._ranked() if g.fit is not None]
+        if fitted:
+            items.append(Table("Fitted constants (eq 1 and Hill's eq 2, pooled per group)", CONSTANT_COLUMNS,
+                               tuple(_constants_row(rank, g) for rank, g in fitted)))
         for record in self.failed:
             items.append(Line(f"failed: {record['error']}", "fail"))
         return tuple(items)
@@ -205,4 +233,4 @@ class StudyResult(Reporting):
         return ax
 
 
-__all__ = ["COLUMNS", "GroupResult", "SCHEMA_VERSION", "StudyResult"]
+__all__ = ["COLUMNS", "CONSTANT_COLUMNS", "GroupResult", "SCHEMA_VERSION", "StudyResult"]

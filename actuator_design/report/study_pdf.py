@@ -18,16 +18,20 @@ from actuator_design.report.references import format_references
 
 #: Relative widths of the ranking table's columns (rank, actuator, condition, files, verdict, score, note).
 RANKING_WIDTHS = (0.6, 1.6, 1.2, 0.6, 0.9, 0.7, 2.4)
+#: Relative widths of the fitted-constants table (rank, actuator, condition, Lo, FLo, k1-k3, a, b, V0, points).
+CONSTANT_WIDTHS = (0.5, 1.4, 1.0, 0.7, 0.7, 0.7, 0.7, 0.7, 0.6, 0.6, 0.8, 0.9)
 
 
-def _ranking(result) -> tuple[Table, tuple[str, ...]]:
-    """The ranking as a report table, and the failure lines of the result's presentation."""
+def _ranking(result) -> tuple[tuple[Table, ...], tuple[str, ...]]:
+    """The ranking and the fitted constants as report tables, and the failure lines of the result's
+    presentation."""
     items = result.presentation()
-    ranking = next(item for item in items if isinstance(item, ItemTable))
-    table = Table("table-study-ranking", ranking.title, tuple(ranking.columns), tuple(map(tuple, ranking.rows)),
-                  status_column=ranking.status_column, widths=RANKING_WIDTHS, note=ranking.caption)
+    tables = [item for item in items if isinstance(item, ItemTable)]
+    ids, widths = ("table-study-ranking", "table-study-constants"), (RANKING_WIDTHS, CONSTANT_WIDTHS)
+    out = tuple(Table(ids[i], t.title, tuple(t.columns), tuple(map(tuple, t.rows)), status_column=t.status_column,
+                      widths=widths[i], note=t.caption) for i, t in enumerate(tables))
     failures = tuple(item.text for item in items if isinstance(item, Line))
-    return table, failures
+    return out, failures
 
 
 def study_content(result, envelope, meta) -> ReportContent:
@@ -43,7 +47,7 @@ def study_content(result, envelope, meta) -> ReportContent:
     """
     from actuator_design.report.study_summary import curves_figure
 
-    table, failures = _ranking(result)
+    tables, failures = _ranking(result)
     passed = sum(1 for g in result.groups if g.score is not None and g.score.verdict == PASS)
     verdict = PASS if result.groups and passed == len(result.groups) and not result.failed else FAIL
     figure = Figure("fig-study", "Pooled curves against the band",
@@ -55,7 +59,7 @@ def study_content(result, envelope, meta) -> ReportContent:
                       ("Each actuator at each condition is fitted from all its recordings pooled (Klute, "
                        "Czerniecki & Hannaford 2002, eq 1 and 2), scored against the envelope and ranked by "
                        f"score. {passed} of {len(result.groups)} groups pass.",),
-                      figures=(figure,), tables=(table,))
+                      figures=(figure,), tables=tables)
     sections = [ranking]
     if failures:
         sections.append(Section("failures", "Recordings that failed", items=failures))
