@@ -285,9 +285,11 @@ def _front(points: Points, evaluator: Evaluator, quantity: str) -> dict:
     values = evaluator.values(points.unit[pick])
     rows = [{"score": float(points.score[i]), quantity: float(points.other[i]),
              "values": {k: float(values[n, j]) for j, k in enumerate(evaluator.keys)}} for n, i in enumerate(pick)]
-    return {"goal": quantity, "competing": len(rows) > 1, "points": rows, "size": len(points),
-            "note": (f"score and {quantity} compete: no design maximizes both" if len(rows) > 1 else
-                     f"score and {quantity} do not compete here: one design maximizes both")}
+    competing = len({round(row["score"], 6) for row in rows}) > 1    # a trade, not ties of one score
+    return {"goal": quantity, "competing": competing, "points": rows, "size": len(points),
+            "note": (f"score and {quantity} compete: no design maximizes both" if competing else
+                     f"score and {quantity} do not compete here: one design maximizes both" if len(rows) == 1 else
+                     f"score and {quantity} do not compete here: the front's {len(rows)} designs tie on score")}
 
 
 

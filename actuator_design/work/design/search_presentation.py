@@ -46,7 +46,7 @@ def search_items(r) -> tuple:
     items = [Line(f"{r.space.name}: {r.evaluated} designs sampled ({r.sampler}, seed {r.seed}), {r.feasible} meet "
                   f"the constraints; envelope {r.envelope}"),
              Line(f"best sampled score {r.best_sample_score:.3f}; after refinement {r.best_score:.3f}"
-                  + (" (refinement improved on every sample)" if r.improved
+                  + (f" (refinement beat the best sample by {r.best_score - r.best_sample_score:.2g})" if r.improved
                      else " (no refinement beat the best sample)")),
              _best_table(r)]
     if r.margins:
