@@ -99,7 +99,11 @@ class FileProbe:
         Lines break at ``\\n``, ``\\r\\n`` and ``\\r`` only, as pandas counts them, so line numbers agree.
         With ``limit``, at most the first ``limit`` lines (the rest of the head is not split).
         """
-        pieces = _LINE_BREAK.split(self.head_text(), maxsplit=limit or 0)
+        text = self.head_text()
+        if "\r" in text:
+            pieces = _LINE_BREAK.split(text, maxsplit=limit or 0)
+        else:                                   # the same pieces, without the regex engine
+            pieces = text.split("\n", limit or -1)
         if limit is not None and len(pieces) > limit:
             return pieces[:limit]               # each of these ended in a line break
         lines = pieces

@@ -10,6 +10,7 @@ decimal and thousands separators the numbers use. :func:`split_label` takes ``le
 
 from __future__ import annotations
 
+import bisect
 import contextlib
 import csv
 import re
@@ -20,19 +21,14 @@ from typing import Iterator, Sequence
 import numpy as np
 
 from actuator_design.errors import InputFileError
+from actuator_design.work.rigs.cellscan import NAN_WORDS, NUMBER_BODIES, blank_rows, joined_rows, rows_of_numbers, \
+    rows_without_number
 from actuator_design.work.rigs.source import HEAD_BYTES, Channel, RawChunk, line_locator
 
 _LINE_END = re.compile(rb"\r\n|\r|\n")
 
 DELIMITERS = (",", ";", "\t", "|")
-_NAN_WORDS = {"nan", "na", "n/a", "inf", "+inf", "-inf", "infinity", "-infinity"}
-_EXP = r"(?:[eE][+-]?\d+)?"
-_PATTERNS = {
-    (".", None): re.compile(rf"^[+-]?(?:\d+\.?\d*|\.\d+){_EXP}$"),
-    (".", ","): re.compile(rf"^[+-]?(?:\d{{1,3}}(?:,\d{{3}})+(?:\.\d*)?|\d+\.?\d*|\.\d+){_EXP}$"),
-    (",", None): re.compile(rf"^[+-]?(?:\d+,?\d*|,\d+){_EXP}$"),
-    (",", "."): re.compile(rf"^[+-]?(?:\d{{1,3}}(?:\.\d{{3}})+(?:,\d*)?|\d+,?\d*|,\d+){_EXP}$"),
-}
+_PATTERNS = {separators: re.compile(f"^{body}$") for separators, body in NUMBER_BODIES.items()}
 _LABEL_BRACKETS = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\[\]()]*)[\])]\s*$")
 _LABEL_SLASH = re.compile(r"^(?P<name>.+?)\s+/\s+(?P<unit>\S.*)$")
 _UNIT_CELL = re.compile(r"^\s*[\[(].*[\])]\s*$")
@@ -47,7 +43,7 @@ def is_number(text: str, decimal: str = ".", thousands: str | None = None) -> bo
     cell = text.strip()
     if not cell:
         return False
-    return _PATTERNS[(decimal, thousands)].match(cell) is not None or cell.lower() in _NAN_WORDS
+    return _PATTERNS[(decimal, thousands)].match(cell) is not None or cell.lower() in NAN_WORDS
 
 
 def to_float(text: str, decimal: str = ".", thousands: str | None = None) -> float:
@@ -158,27 +154,6 @@ def choose_separators(cells: Sequence[str], delimiter: str) -> tuple[str, str | 
     return decimal, thousands
 
 
-def _holds_number(row: Sequence[str], decimal: str, thousands: str | None) -> bool:
-    """True when some cell of ``row`` is a number (:func:`is_number`, inlined: it runs on every
-    analyzed row)."""
-    match = _PATTERNS[(decimal, thousands)].match
-    for cell in row:
-        text = cell.strip()
-        if text and (match(text) is not None or text.lower() in _NAN_WORDS):
-            return True
-    return False
-
-
-def _numbers_or_blank(row: Sequence[str], decimal: str, thousands: str | None) -> bool:
-    """True when every cell of ``row`` is a number (:func:`is_number`) or blank."""
-    match = _PATTERNS[(decimal, thousands)].match
-    for cell in row:
-        text = cell.strip()
-        if text and match(text) is None and text.lower() not in _NAN_WORDS:
-            return False
-    return True
-
-
 def _looks_like_units_row(row: Sequence[str]) -> bool:
     """A units row: every non-empty cell is bracketed like ``(mm)`` or is a unit pint knows."""
     from actuator_design.units import normalize_unit_text, registry
@@ -222,20 +197,18 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
     InputFileError
         No header row, a header with no data rows, or no table at all.
     """
-    nonblank = [i for i, row in enumerate(rows) if "".join(row).strip()]
+    joined = joined_rows(rows)
+    blank = blank_rows(joined)
+    nonblank = sorted(set(range(len(rows))).difference(blank)) if blank else list(range(len(rows)))
     if not nonblank:
         raise InputFileError("file holds no table (only blank lines); export the rig data again",
                              source=source)
     sample = [c for i in nonblank[-50:] for c in rows[i]]
     decimal, thousands = choose_separators(sample, delimiter)
-    numeric = {i: _holds_number(rows[i], decimal, thousands) for i in nonblank}
+    wordy = set(rows_without_number(joined, decimal, thousands)).difference(blank)   # non-blank, no number
     # Data rows: the trailing run of rows holding numbers (blank rows inside are allowed).
-    data_rows = []
-    for i in reversed(nonblank):
-        if not numeric[i]:
-            break
-        data_rows.append(i)
-    if not data_rows:
+    cut = bisect.bisect_right(nonblank, max(wordy, default=-1))
+    if cut == len(nonblank):
         last = nonblank[-1]
         if not complete and len(nonblank) < 2:
             raise InputFileError(f"no complete data row within the first {HEAD_BYTES // 1024} KiB (the "
@@ -247,14 +220,14 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
                                  "recording again with its data", source=source, where=line_of(last))
         # A long file whose head does not end in rows of numbers: name the first line after the
         # header (the first non-blank line) that holds none.
-        second = next(i for i in nonblank[1:] if not numeric[i])
+        second = next(i for i in nonblank[1:] if i in wordy)
         text = delimiter.join(rows[second])
         text = text if len(text) <= 40 else text[:37] + "..."
         raise InputFileError(f"the first {nonblank[-1] + 1} lines do not end in rows of numbers: after the "
                              f"header the table must hold numbers, but {line_of(second)} reads {text!r}; "
                              "check the format or export the data again", source=source, where=line_of(second))
-    first_data = data_rows[-1]
-    above = [i for i in nonblank if i < first_data]
+    first_data = nonblank[cut]
+    above = nonblank[:cut]
     if not above:
         raise InputFileError(f"no header row: {line_of(first_data)} already holds numbers; add a header "
                              "row naming the columns with units, like 'time [s],length [mm],force [N]'",
@@ -262,7 +235,7 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
     names_index = above[-1]
     units_index = None
     if len(above) >= 2 and _looks_like_units_row(rows[names_index]) \
-            and not _looks_like_units_row(rows[above[-2]]) and not numeric[above[-2]] \
+            and not _looks_like_units_row(rows[above[-2]]) and above[-2] in wordy \
             and len(rows[above[-2]]) >= len([c for c in rows[names_index] if c.strip()]):
         units_index, names_index = names_index, above[-2]
     labels = [c.strip() for c in rows[names_index]]
@@ -334,10 +307,17 @@ def _analyzed(lines: list[str], probe, *, complete: bool) -> TableHead:
 
 def sniff_delimiter(lines: Sequence[str]) -> str:
     """Pick the delimiter under which the last lines split into equally wide numeric rows."""
-    tail = [line for line in lines if line.strip()][-40:]
+    tail = []
+    for line in reversed(lines):
+        if len(tail) == 40:
+            break
+        if line.strip():
+            tail.append(line)
+    tail.reverse()
+    joined = "\n".join(tail)
     best, best_score = ",", (-1, -1)
     for delimiter in DELIMITERS:
-        if not any(delimiter in line for line in tail):
+        if delimiter not in joined:
             score = (0, 1 if tail else 0)       # every line one cell: no table under this delimiter
             if score > best_score:
                 best, best_score = delimiter, score
@@ -346,7 +326,8 @@ def sniff_delimiter(lines: Sequence[str]) -> str:
         decimal, thousands = choose_separators([c for r in rows for c in r], delimiter)
         widths = [len(r) for r in rows]
         width = max(set(widths), key=widths.count) if widths else 0
-        numeric_rows = sum(1 for r in rows if len(r) == width and _numbers_or_blank(r, decimal, thousands)
+        numbers = rows_of_numbers(joined_rows(rows), decimal, thousands)
+        numeric_rows = sum(1 for r, all_numbers in zip(rows, numbers) if len(r) == width and all_numbers
                            and "".join(r).strip())
         score = (numeric_rows if width > 1 else 0, width)
         if score > best_score:
