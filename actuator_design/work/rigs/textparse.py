@@ -16,6 +16,7 @@ import csv
 import re
 import warnings
 from dataclasses import dataclass
+from collections.abc import Sequence as SequenceABC
 from typing import Iterator, Sequence
 
 import numpy as np
@@ -86,6 +87,43 @@ def split_rows(lines: Sequence[str], delimiter: str) -> list[list[str]]:
             else next(csv.reader([line], delimiter=delimiter), []) for line in lines]
 
 
+class SplitRows(SequenceABC):
+    """Text lines as the rows :func:`split_rows` gives, each line split when its row is first asked
+    for: head analysis scans all rows at once (:meth:`joined`) and reads the cells of only a few.
+
+    Parameters
+    ----------
+    lines : list of str
+        Lines without line endings (and so without NUL: a file holding one is binary).
+    delimiter : str
+    """
+
+    def __init__(self, lines: list[str], delimiter: str):
+        self.lines = lines
+        self.delimiter = delimiter
+        self._rows: dict[int, list[str]] = {}
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self.lines)))]
+        line = self.lines[index]                     # IndexError past the end, as a list
+        index %= len(self.lines)
+        row = self._rows.get(index)
+        if row is None:
+            row = self._rows[index] = split_rows([line], self.delimiter)[0]
+        return row
+
+    def joined(self) -> str:
+        """The rows as :func:`.cellscan.joined_rows` joins them; without quotes, from the lines alone."""
+        text = "\n".join(self.lines)
+        if '"' not in text:              # each row is its line split at the delimiter
+            return text.replace(self.delimiter, "\x00")
+        return joined_rows(list(self))
+
+
 @dataclass
 class TableLayout:
     """Where the parts of a rig table are.
@@ -129,7 +167,8 @@ def choose_separators(cells: Sequence[str], delimiter: str) -> tuple[str, str | 
     decimal point; a cell holding both (``1.234,5`` or ``1,234.5``) fixes the order.
     """
     if delimiter == ",":
-        has_grouping = _GROUPED_LINE.search("\n".join(cells)) is not None
+        text = "\n".join(cells)
+        has_grouping = "," in text and _GROUPED_LINE.search(text) is not None
         return ".", ("," if has_grouping else None)
     comma = point = 0
     thousands = None
@@ -197,7 +236,7 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
     InputFileError
         No header row, a header with no data rows, or no table at all.
     """
-    joined = joined_rows(rows)
+    joined = rows.joined() if isinstance(rows, SplitRows) else joined_rows(rows)
     blank = blank_rows(joined)
     nonblank = sorted(set(range(len(rows))).difference(blank)) if blank else list(range(len(rows)))
     if not nonblank:
@@ -264,7 +303,7 @@ class TableHead:
 
     lines: list[str]
     delimiter: str
-    rows: list[list[str]]
+    rows: Sequence[list[str]]
     layout: TableLayout
 
 
@@ -300,7 +339,7 @@ def table_head(probe) -> TableHead:
 
 def _analyzed(lines: list[str], probe, *, complete: bool) -> TableHead:
     delimiter = sniff_delimiter(lines)
-    rows = split_rows(lines, delimiter)
+    rows = SplitRows(lines, delimiter)
     layout = analyze_rows(rows, source=probe.path, complete=complete, delimiter=delimiter)
     return TableHead(lines=lines, delimiter=delimiter, rows=rows, layout=layout)
 
