@@ -190,14 +190,15 @@ def extract_recording(table, path: Path, options: PipelineOptions, first_index: 
     return found, traces
 
 
-def open_recording(path: Path, options: PipelineOptions):
+def open_recording(path: Path, options: PipelineOptions, sha256: str | None = None):
     """The load stage for one file: the bench stream :func:`~actuator_design.work.rigs.open_bench` gives,
-    read with ``options.rig``."""
+    read with ``options.rig`` (``sha256``: the file's digest when the caller has it, so the load does
+    not hash the file again)."""
     from actuator_design.work.rigs import open_bench
 
     rig = options.rig
     return open_bench(path, format=rig.reader, mapping=list(rig.mapping) if rig.mapping else None,
-                      profile=rig.profile)
+                      profile=rig.profile, sha256=sha256)
 
 
 def bench_item(item, index: int = 0, units: str | None = None):

@@ -9,7 +9,6 @@ replaces the destination only when complete.
 
 from __future__ import annotations
 
-import copy
 import json
 import os
 from dataclasses import dataclass
@@ -42,7 +41,7 @@ class PreparedFile:
     rows: RawChunk | None = None
 
 
-def open_rig(path, *, format=None, profile=None) -> RigSource:
+def open_rig(path, *, format=None, profile=None, sha256: str | None = None) -> RigSource:
     """Probe ``path``, choose its reader (``format`` > profile ``format`` > detection) and open it
     (an xlsx workbook at the profile's ``sheet``, when it names one).
 
@@ -52,12 +51,14 @@ def open_rig(path, *, format=None, profile=None) -> RigSource:
     format : str, optional
         Reader name or alias (see :mod:`.detect`).
     profile : RigProfile, optional
+    sha256 : str, optional
+        The file's SHA-256, when the caller has it (the file is then not hashed again).
 
     Returns
     -------
     RigSource
     """
-    probe = probe_file(path)
+    probe = probe_file(path, sha256=sha256)
     if format:
         name = detect.format_name(format)
     elif profile is not None and profile.format:
@@ -118,9 +119,9 @@ def _chunks_of(rows: RawChunk, chunksize: int) -> Iterator[RawChunk]:
         yield RawChunk(data, start, (lambda base, first: (lambda i: base(first + i)))(rows.locate, start))
 
 
-def _prepare_one(path, *, format, mapping, profile, trial, provenance=True) -> PreparedFile:
+def _prepare_one(path, *, format, mapping, profile, trial, provenance=True, sha256=None) -> PreparedFile:
     profile_obj = mapping_mod.coerce_profile(profile)
-    source = open_rig(path, format=format, profile=profile_obj)
+    source = open_rig(path, format=format, profile=profile_obj, sha256=sha256)
     plan = mapping_mod.resolve(source, mapping=mapping, profile=profile_obj)
     if not provenance:
         return PreparedFile(source=source, plan=plan, metadata={"activation_unit": plan.activation_unit},
@@ -138,7 +139,7 @@ def _prepare_source(source: RigSource, plan: mapping_mod.MappingPlan, trial: int
         rate_source = "time column" if rate else None
     stored = source.stored_metadata
     if stored:
-        meta = copy.deepcopy(stored)
+        meta = tidy.copy_metadata(stored)
         meta["tidy_file"] = {"source": source.path.name, "sha256": source.probe.sha256,
                              "reader": source.format, "reader_version": source.reader_version,
                              "mapping": [p.to_dict() for p in plan.columns]}
@@ -176,8 +177,8 @@ def _as_paths(path) -> list:
     return paths
 
 
-def prepare(path, *, format=None, mapping=None, profile=None,
-            provenance: bool = True) -> tuple[list[PreparedFile], dict]:
+def prepare(path, *, format=None, mapping=None, profile=None, provenance: bool = True,
+            sha256: str | None = None) -> tuple[list[PreparedFile], dict]:
     """Open and map every input; check they agree; return them with the table's metadata.
 
     Parameters
@@ -189,6 +190,9 @@ def prepare(path, *, format=None, mapping=None, profile=None,
     provenance : bool
         Build the full metadata (file hash, header, sample rate, ...). False keeps only
         ``activation_unit``: all a fit needs, without reading the whole file for its SHA-256.
+    sha256 : str, optional
+        The SHA-256 of the one file ``path`` names, when the caller has it (the file is then not
+        hashed again).
 
     Returns
     -------
@@ -201,8 +205,10 @@ def prepare(path, *, format=None, mapping=None, profile=None,
     """
     paths = _as_paths(path)
     multi = len(paths) > 1
+    if multi and sha256 is not None:
+        raise UsageError("a known sha256 is one file's; give it with one path, not several")
     prepared = [_prepare_one(p, format=format, mapping=mapping, profile=profile,
-                             trial=(k + 1) if multi else None, provenance=provenance)
+                             trial=(k + 1) if multi else None, provenance=provenance, sha256=sha256)
                 for k, p in enumerate(paths)]
     first = prepared[0]
     for item in prepared[1:]:
@@ -238,7 +244,7 @@ def _stream(prepared: Sequence[PreparedFile], metadata: dict, chunksize: int):
         n = len(data[columns[0]])
         frame = pd.DataFrame(data, columns=columns, copy=False)
         frame.index = pd.RangeIndex(start, start + n)
-        frame.attrs[tidy.ATTRS_KEY] = copy.deepcopy(metadata)
+        frame.attrs[tidy.ATTRS_KEY] = tidy.copy_metadata(metadata)
         yield frame
 
 
@@ -378,7 +384,7 @@ def read_bench(path, *, format=None, mapping=None, profile=None):
     prepared, metadata = prepare(path, format=format, mapping=mapping, profile=profile)
     frames = list(_stream(prepared, metadata, DEFAULT_CHUNKSIZE))
     table = frames[0] if len(frames) == 1 else pd.concat(frames, ignore_index=True)
-    table.attrs = {tidy.ATTRS_KEY: copy.deepcopy(metadata)}
+    table.attrs = {tidy.ATTRS_KEY: tidy.copy_metadata(metadata)}
     return table
 
 

@@ -45,22 +45,28 @@ class FileProbe:
     encoding : str or None
         ``"utf-8-sig"``, ``"utf-8"`` or ``"cp1252"`` for text; ``None`` when the file holds NUL bytes
         or decodes in neither encoding (binary data).
+    known_sha256 : str or None
+        The file's SHA-256 when the caller has it already (a study hashes every file before loading
+        it); :attr:`sha256` then does not read the file again.
     """
 
     path: Path
     size: int
     head: bytes
     encoding: str | None
+    known_sha256: str | None = None
 
     @cached_property
     def sha256(self) -> str:
-        """Hex digest of the whole file (provenance), read on first use.
+        """Hex digest of the whole file (provenance): :attr:`known_sha256`, or read on first use.
 
         Raises
         ------
         InputFileError
             The file can no longer be read.
         """
+        if self.known_sha256 is not None:
+            return self.known_sha256
         try:
             return file_sha256(self.path)
         except OSError as exc:
@@ -114,12 +120,14 @@ class FileProbe:
         return lines
 
 
-def probe_file(path) -> FileProbe:
+def probe_file(path, *, sha256: str | None = None) -> FileProbe:
     """Read ``path`` once: size, head and text encoding (the SHA-256 follows on first use).
 
     Parameters
     ----------
     path : path-like
+    sha256 : str, optional
+        The file's SHA-256 hex digest, when the caller has it (see :attr:`FileProbe.known_sha256`).
 
     Returns
     -------
@@ -171,7 +179,7 @@ def probe_file(path) -> FileProbe:
         encoding = "utf-8-sig" if head.startswith(codecs.BOM_UTF8) else "utf-8"
     elif not has_nul and decodable["cp1252"]:
         encoding = "cp1252"
-    return FileProbe(path=path, size=size, head=head, encoding=encoding)
+    return FileProbe(path=path, size=size, head=head, encoding=encoding, known_sha256=sha256)
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ fits and reads a recording whole for extraction, both from one parse of the file
 
 from __future__ import annotations
 
-import copy
+from functools import lru_cache
 from typing import Iterator
 
 import numpy as np
@@ -37,16 +37,39 @@ class BenchStream:
         """The remaining rows as one pandas DataFrame with the metadata in ``attrs`` (as :func:`read_bench`)."""
         import pandas as pd
 
-        frames = [pd.DataFrame(chunk.data, columns=self.columns, copy=False) for chunk in self.chunks]
-        if not frames:
-            frames = [pd.DataFrame({c: np.empty(0) for c in self.columns})]
-        table = frames[0] if len(frames) == 1 else pd.concat(frames, ignore_index=True)
-        table.attrs = {tidy.ATTRS_KEY: copy.deepcopy(self.metadata)}
+        chunks = list(self.chunks)
+        if len(chunks) == 1:
+            table = _frame(chunks[0].data, self.columns)
+        else:
+            frames = [pd.DataFrame(chunk.data, columns=self.columns, copy=False) for chunk in chunks]
+            if not frames:
+                frames = [pd.DataFrame({c: np.empty(0) for c in self.columns})]
+            table = frames[0] if len(frames) == 1 else pd.concat(frames, ignore_index=True)
+        table.attrs = {tidy.ATTRS_KEY: tidy.copy_metadata(self.metadata)}
         return table
 
 
+@lru_cache(maxsize=64)
+def _column_index(columns: tuple[str, ...]):
+    import pandas as pd
+
+    return pd.Index(list(columns))
+
+
+def _frame(data: dict, columns: list[str]):
+    """``data`` (tidy column -> array, in ``columns`` order) as a DataFrame: float columns in one
+    block, built from one 2-D array (pandas' column-by-column construction costs more than the copy)."""
+    import pandas as pd
+
+    arrays = [data[c] for c in columns]
+    if any(a.dtype != np.float64 for a in arrays):
+        return pd.DataFrame(data, columns=columns, copy=False)
+    # A view of the cached (immutable) column labels: a name set on one table's columns stays there.
+    return pd.DataFrame(np.vstack(arrays).T, columns=_column_index(tuple(columns)).view(), copy=False)
+
+
 def open_bench(path, *, chunksize: int = DEFAULT_CHUNKSIZE, format=None, mapping=None,
-               profile=None) -> BenchStream:
+               profile=None, sha256: str | None = None) -> BenchStream:
     """Open a rig file (or several, as trials) once, for a caller that decides from its columns.
 
     The pipeline streams a table of points chunk by chunk into the fits and reads a recording (a
@@ -60,11 +83,15 @@ def open_bench(path, *, chunksize: int = DEFAULT_CHUNKSIZE, format=None, mapping
         Rows per chunk.
     format, mapping, profile
         See :func:`read_bench`.
+    sha256 : str, optional
+        The SHA-256 of the one file ``path`` names, when the caller has it (recorded in the
+        metadata; the file is not hashed again).
+
     Returns
     -------
     BenchStream
     """
-    prepared, metadata = prepare(path, format=format, mapping=mapping, profile=profile)
+    prepared, metadata = prepare(path, format=format, mapping=mapping, profile=profile, sha256=sha256)
     attrs = {tidy.ATTRS_KEY: {"activation_unit": metadata.get("activation_unit")}}
     chunks = (tidy.TidyChunk(data, attrs) for data, _ in _stream_arrays(prepared, chunksize))
     return BenchStream(output_columns(prepared), metadata, chunks)

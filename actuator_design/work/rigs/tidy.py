@@ -20,6 +20,8 @@ Only the columns that exist are present, in this order. Metadata travel in
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from actuator_design.errors import ValidationError
@@ -196,6 +198,43 @@ def build_metadata(*, source: str, sha256: str, reader: str, reader_version: str
     if trial is not None:
         meta["trial"] = trial
     return meta
+
+
+_ATOMS = (str, int, float, bool, type(None))
+
+
+def copy_metadata(meta: dict) -> dict:
+    """A deep copy of metadata, as :func:`copy.deepcopy` makes it (shared parts stay shared), faster:
+    the JSON containers (dict, list) are copied here, only other objects go to :func:`copy.deepcopy`.
+
+    Parameters
+    ----------
+    meta : dict
+
+    Returns
+    -------
+    dict
+    """
+    return _copied(meta, {})
+
+
+def _copied(value, memo: dict):
+    if type(value) in _ATOMS:
+        return value
+    found = memo.get(id(value))
+    if found is not None:
+        return found
+    if type(value) is dict:
+        out = memo[id(value)] = {}
+        for key, item in value.items():
+            out[key if type(key) in _ATOMS else _copied(key, memo)] = \
+                item if type(item) in _ATOMS else _copied(item, memo)
+        return out
+    if type(value) is list:
+        out = memo[id(value)] = []
+        out.extend(item if type(item) in _ATOMS else _copied(item, memo) for item in value)
+        return out
+    return copy.deepcopy(value, memo)
 
 
 def combine_metadata(parts: list[dict]) -> dict:

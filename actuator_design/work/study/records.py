@@ -73,7 +73,7 @@ def extract_entry(entry: StudyEntry, options: PipelineOptions, sha256: str | Non
               "skipped": []}
     try:
         record["sha256"] = sha256 or file_sha256(path)
-        found = extract_found(open_recording(path, options).table(), path, options)
+        found = extract_found(open_recording(path, options, record["sha256"]).table(), path, options)
         record["points"] = [point_record(p) for p in found.points]
         record["skipped"] = [s.reason for s in found.skipped]
         if not any(p.role == "active" for p in found.points):
