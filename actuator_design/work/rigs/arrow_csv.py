@@ -49,7 +49,7 @@ def data_offset(head: bytes, first_data_line: int, *, delimiter: str, decimal: s
     """
     if decimal != "." or thousands is not None or len(delimiter) != 1 or delimiter == '"':
         return None
-    if b"\r" in head.replace(b"\r\n", b""):
+    if b"\r" in head and head.count(b"\r") != head.count(b"\r\n"):       # a \r that ends a line alone
         return None
     offset = 0
     for _ in range(first_data_line - 1):

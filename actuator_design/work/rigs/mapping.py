@@ -34,6 +34,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Annotated, Literal, Mapping
 
@@ -237,8 +238,14 @@ def parse_map_items(mapping) -> dict[str, tuple[str, str | None]]:
     return parsed
 
 
+@lru_cache(maxsize=1024)
 def _fold(name: str) -> str:
-    return re.sub(r"[^0-9a-z]", "", name.casefold())
+    """``name`` case-folded with everything but ASCII letters and digits dropped (cached: the same
+    channel names come back in every file of a rig)."""
+    return _NOT_ALNUM.sub("", name.casefold())
+
+
+_NOT_ALNUM = re.compile(r"[^0-9a-z]")
 
 
 @dataclass(frozen=True)

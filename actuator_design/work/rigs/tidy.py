@@ -159,20 +159,26 @@ class TimeOrder:
         """
         if len(time) == 0:
             return
-        ids = np.zeros(len(time), dtype=np.int64) if trial is None else trial
-        for trial_id in np.unique(ids):
-            idx = np.flatnonzero(ids == trial_id)
-            t = time[idx]
-            previous = self.last.get(int(trial_id), -np.inf)
-            steps = np.diff(np.concatenate(([previous], t)))
-            bad = np.flatnonzero(steps <= 0)
-            if bad.size:
-                k = int(bad[0])
-                before = previous if k == 0 else t[k - 1]
-                raise ValidationError(f"time does not increase ({t[k]:.9g} s after {before:.9g} s); sort the "
-                                      "rows by time, or give each repeated run its own trial id",
-                                      source=self.source, where=locate(int(idx[k])))
-            self.last[int(trial_id)] = float(t[-1])
+        if trial is None:                        # one trial: every row, in order
+            self._check_trial(0, time, None, locate)
+            return
+        for trial_id in np.unique(trial):
+            idx = np.flatnonzero(trial == trial_id)
+            self._check_trial(int(trial_id), time[idx], idx, locate)
+
+    def _check_trial(self, trial_id: int, t: np.ndarray, idx: np.ndarray | None, locate) -> None:
+        """Check the times ``t`` [s] of one trial, rows ``idx`` of the chunk (None: all), after its
+        earlier rows."""
+        previous = self.last.get(trial_id, -np.inf)
+        steps = np.diff(np.concatenate(([previous], t)))
+        bad = np.flatnonzero(steps <= 0)
+        if bad.size:
+            k = int(bad[0])
+            before = previous if k == 0 else t[k - 1]
+            raise ValidationError(f"time does not increase ({t[k]:.9g} s after {before:.9g} s); sort the "
+                                  "rows by time, or give each repeated run its own trial id",
+                                  source=self.source, where=locate(k if idx is None else int(idx[k])))
+        self.last[trial_id] = float(t[-1])
 
 
 def build_metadata(*, source: str, sha256: str, reader: str, reader_version: str,
