@@ -98,3 +98,18 @@ def rows_of_numbers(text: str, decimal: str, thousands: str | None) -> list[bool
     """Per row of ``text`` (:func:`joined_rows`): True when each of its cells is a number or blank."""
     full = _row_of_numbers(decimal, thousands).fullmatch
     return [full(row) is not None for row in text.split(_ROW_END)]
+
+
+@lru_cache(maxsize=64)
+def _rows_of_width(width: int, decimal: str, thousands: str | None) -> re.Pattern:
+    cell = rf"(?:{_number_cell(decimal, thousands)}|{_SPACE}*)"
+    row = rf"{cell}(?:\x00{cell}){{{width - 1}}}"
+    return re.compile(rf"{row}(?:\n{row})*")
+
+
+def uniform_number_rows(text: str, decimal: str, thousands: str | None) -> bool:
+    """True when every row of ``text`` (:func:`joined_rows`) has as many cells as the first, each a
+    number or blank, and no row is blank: the common tail of a table, told in one regex pass."""
+    width = text.split(_ROW_END, 1)[0].count(_CELL_END) + 1
+    return (_rows_of_width(width, decimal, thousands).fullmatch(text) is not None
+            and _BLANK_ROW.search(_ROW_END + text) is None)

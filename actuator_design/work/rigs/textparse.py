@@ -15,15 +15,16 @@ import contextlib
 import csv
 import re
 import warnings
-from dataclasses import dataclass
 from collections.abc import Sequence as SequenceABC
+from dataclasses import dataclass
+from functools import cached_property
 from typing import Iterator, Sequence
 
 import numpy as np
 
 from actuator_design.errors import InputFileError
 from actuator_design.work.rigs.cellscan import NAN_WORDS, NUMBER_BODIES, blank_rows, joined_rows, rows_of_numbers, \
-    rows_without_number
+    rows_without_number, uniform_number_rows
 from actuator_design.work.rigs.source import HEAD_BYTES, Channel, RawChunk, line_locator
 
 _LINE_END = re.compile(rb"\r\n|\r|\n")
@@ -116,12 +117,19 @@ class SplitRows(SequenceABC):
             row = self._rows[index] = split_rows([line], self.delimiter)[0]
         return row
 
+    @cached_property
     def joined(self) -> str:
         """The rows as :func:`.cellscan.joined_rows` joins them; without quotes, from the lines alone."""
         text = "\n".join(self.lines)
         if '"' not in text:              # each row is its line split at the delimiter
             return text.replace(self.delimiter, "\x00")
         return joined_rows(list(self))
+
+    def cells_from(self, row: int) -> list[str]:
+        """The cells of the rows from ``row`` on, in order, without splitting each line in Python (an
+        empty line gives one empty cell)."""
+        count = len(self.lines) - row
+        return "\x00".join(self.joined.rsplit("\n", count)[-count:]).split("\x00")
 
 
 @dataclass
@@ -236,13 +244,18 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
     InputFileError
         No header row, a header with no data rows, or no table at all.
     """
-    joined = rows.joined() if isinstance(rows, SplitRows) else joined_rows(rows)
+    joined = rows.joined if isinstance(rows, SplitRows) else joined_rows(rows)
     blank = blank_rows(joined)
     nonblank = sorted(set(range(len(rows))).difference(blank)) if blank else list(range(len(rows)))
     if not nonblank:
         raise InputFileError("file holds no table (only blank lines); export the rig data again",
                              source=source)
-    sample = [c for i in nonblank[-50:] for c in rows[i]]
+    # The cells of the last 50 non-blank rows (blank rows among them add blank cells, which count for
+    # neither separator).
+    if isinstance(rows, SplitRows):
+        sample = rows.cells_from(nonblank[-50:][0])
+    else:
+        sample = [c for i in nonblank[-50:] for c in rows[i]]
     decimal, thousands = choose_separators(sample, delimiter)
     wordy = set(rows_without_number(joined, decimal, thousands)).difference(blank)   # non-blank, no number
     # Data rows: the trailing run of rows holding numbers (blank rows inside are allowed).
@@ -361,13 +374,17 @@ def sniff_delimiter(lines: Sequence[str]) -> str:
             if score > best_score:
                 best, best_score = delimiter, score
             continue
-        rows = split_rows(tail, delimiter)
-        decimal, thousands = choose_separators([c for r in rows for c in r], delimiter)
-        widths = [len(r) for r in rows]
-        width = max(set(widths), key=widths.count) if widths else 0
-        numbers = rows_of_numbers(joined_rows(rows), decimal, thousands)
-        numeric_rows = sum(1 for r, all_numbers in zip(rows, numbers) if len(r) == width and all_numbers
-                           and "".join(r).strip())
+        rows = SplitRows(tail, delimiter)
+        decimal, thousands = choose_separators(rows.cells_from(0), delimiter)
+        texts = rows.joined.split("\n")                  # a row's cells joined by NUL
+        if uniform_number_rows(rows.joined, decimal, thousands):      # all equally wide numeric rows
+            width, numeric_rows = texts[0].count("\x00") + 1, len(texts)
+        else:
+            widths = [text.count("\x00") + 1 for text in texts]     # no line of the tail is empty
+            width = max(set(widths), key=widths.count)
+            numbers = rows_of_numbers(rows.joined, decimal, thousands)
+            numeric_rows = sum(1 for w, text, all_numbers in zip(widths, texts, numbers)
+                               if w == width and all_numbers and text.replace("\x00", "").strip())
         score = (numeric_rows if width > 1 else 0, width)
         if score > best_score:
             best, best_score = delimiter, score
