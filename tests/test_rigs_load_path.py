@@ -108,3 +108,15 @@ def test_plain_check_tells_lone_carriage_returns(head, plain):
     assert old_rule is plain
     offset = arrow_csv.data_offset(head, 2, delimiter=",", decimal=".", thousands=None)
     assert (offset is not None) is plain
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 11, 2749, 2750])
+def test_sample_step_median_equals_numpy_median(n):
+    from actuator_design.work.rigs.bench import _median
+
+    rng = np.random.default_rng(n)
+    for scale in (1e-3, 1.0, 1e4):
+        steps = scale * (1 + 1e-7 * rng.standard_normal(n))
+        steps[rng.integers(0, n, size=max(1, n // 10))] = scale * 2          # dropped samples
+        for values in (steps, np.round(steps, 6)):
+            assert _median(values) == float(np.median(values))

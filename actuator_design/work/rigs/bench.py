@@ -104,12 +104,22 @@ def _estimate_rate(source: RigSource, plan: mapping_mod.MappingPlan, rows: RawCh
         if len(t) < 3:
             return None
         dt = np.diff(t)
-        step = float(np.median(dt))
+        step = _median(dt)
         if step > 0 and np.all(np.abs(dt - step) <= 1e-6 * step):
             # Mean step over the probe, to 9 significant digits (times in files carry no more).
             return float(f"{(len(t) - 1) / (t[-1] - t[0]):.9g}")
         return None
     return None
+
+
+def _median(values: np.ndarray) -> float:
+    """The median of NaN-free ``values`` (at least one), as :func:`numpy.median` gives it: the middle
+    order statistic, or the mean of the two middle ones; without its generic machinery."""
+    half = values.size // 2
+    if values.size % 2:
+        return float(np.partition(values, half)[half])
+    low, high = np.partition(values, [half - 1, half])[half - 1:half + 1]
+    return float((low + high) / 2)
 
 
 def _chunks_of(rows: RawChunk, chunksize: int) -> Iterator[RawChunk]:
