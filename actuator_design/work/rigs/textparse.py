@@ -10,29 +10,27 @@ decimal and thousands separators the numbers use. :func:`split_label` takes ``le
 
 from __future__ import annotations
 
+import bisect
 import contextlib
 import csv
 import re
 import warnings
+from collections.abc import Sequence as SequenceABC
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Iterator, Sequence
 
 import numpy as np
 
 from actuator_design.errors import InputFileError
+from actuator_design.work.rigs.cellscan import NAN_WORDS, NUMBER_BODIES, blank_rows, joined_rows, rows_of_numbers, \
+    rows_without_number, uniform_number_rows
 from actuator_design.work.rigs.source import HEAD_BYTES, Channel, RawChunk, line_locator
 
 _LINE_END = re.compile(rb"\r\n|\r|\n")
 
 DELIMITERS = (",", ";", "\t", "|")
-_NAN_WORDS = {"nan", "na", "n/a", "inf", "+inf", "-inf", "infinity", "-infinity"}
-_EXP = r"(?:[eE][+-]?\d+)?"
-_PATTERNS = {
-    (".", None): re.compile(rf"^[+-]?(?:\d+\.?\d*|\.\d+){_EXP}$"),
-    (".", ","): re.compile(rf"^[+-]?(?:\d{{1,3}}(?:,\d{{3}})+(?:\.\d*)?|\d+\.?\d*|\.\d+){_EXP}$"),
-    (",", None): re.compile(rf"^[+-]?(?:\d+,?\d*|,\d+){_EXP}$"),
-    (",", "."): re.compile(rf"^[+-]?(?:\d{{1,3}}(?:\.\d{{3}})+(?:,\d*)?|\d+,?\d*|,\d+){_EXP}$"),
-}
+_PATTERNS = {separators: re.compile(f"^{body}$") for separators, body in NUMBER_BODIES.items()}
 _LABEL_BRACKETS = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\[\]()]*)[\])]\s*$")
 _LABEL_SLASH = re.compile(r"^(?P<name>.+?)\s+/\s+(?P<unit>\S.*)$")
 _UNIT_CELL = re.compile(r"^\s*[\[(].*[\])]\s*$")
@@ -47,7 +45,7 @@ def is_number(text: str, decimal: str = ".", thousands: str | None = None) -> bo
     cell = text.strip()
     if not cell:
         return False
-    return _PATTERNS[(decimal, thousands)].match(cell) is not None or cell.lower() in _NAN_WORDS
+    return _PATTERNS[(decimal, thousands)].match(cell) is not None or cell.lower() in NAN_WORDS
 
 
 def to_float(text: str, decimal: str = ".", thousands: str | None = None) -> float:
@@ -88,6 +86,50 @@ def split_rows(lines: Sequence[str], delimiter: str) -> list[list[str]]:
     # A line without quotes splits as the csv module splits it (an empty line gives no cells).
     return [(line.split(delimiter) if line else []) if '"' not in line
             else next(csv.reader([line], delimiter=delimiter), []) for line in lines]
+
+
+class SplitRows(SequenceABC):
+    """Text lines as the rows :func:`split_rows` gives, each line split when its row is first asked
+    for: head analysis scans all rows at once (:meth:`joined`) and reads the cells of only a few.
+
+    Parameters
+    ----------
+    lines : list of str
+        Lines without line endings (and so without NUL: a file holding one is binary).
+    delimiter : str
+    """
+
+    def __init__(self, lines: list[str], delimiter: str):
+        self.lines = lines
+        self.delimiter = delimiter
+        self._rows: dict[int, list[str]] = {}
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self.lines)))]
+        line = self.lines[index]                     # IndexError past the end, as a list
+        index %= len(self.lines)
+        row = self._rows.get(index)
+        if row is None:
+            row = self._rows[index] = split_rows([line], self.delimiter)[0]
+        return row
+
+    @cached_property
+    def joined(self) -> str:
+        """The rows as :func:`.cellscan.joined_rows` joins them; without quotes, from the lines alone."""
+        text = "\n".join(self.lines)
+        if '"' not in text:              # each row is its line split at the delimiter
+            return text.replace(self.delimiter, "\x00")
+        return joined_rows(list(self))
+
+    def cells_from(self, row: int) -> list[str]:
+        """The cells of the rows from ``row`` on, in order, without splitting each line in Python (an
+        empty line gives one empty cell)."""
+        count = len(self.lines) - row
+        return "\x00".join(self.joined.rsplit("\n", count)[-count:]).split("\x00")
 
 
 @dataclass
@@ -133,7 +175,8 @@ def choose_separators(cells: Sequence[str], delimiter: str) -> tuple[str, str | 
     decimal point; a cell holding both (``1.234,5`` or ``1,234.5``) fixes the order.
     """
     if delimiter == ",":
-        has_grouping = _GROUPED_LINE.search("\n".join(cells)) is not None
+        text = "\n".join(cells)
+        has_grouping = "," in text and _GROUPED_LINE.search(text) is not None
         return ".", ("," if has_grouping else None)
     comma = point = 0
     thousands = None
@@ -156,27 +199,6 @@ def choose_separators(cells: Sequence[str], delimiter: str) -> tuple[str, str | 
     if thousands == decimal:
         thousands = None
     return decimal, thousands
-
-
-def _holds_number(row: Sequence[str], decimal: str, thousands: str | None) -> bool:
-    """True when some cell of ``row`` is a number (:func:`is_number`, inlined: it runs on every
-    analyzed row)."""
-    match = _PATTERNS[(decimal, thousands)].match
-    for cell in row:
-        text = cell.strip()
-        if text and (match(text) is not None or text.lower() in _NAN_WORDS):
-            return True
-    return False
-
-
-def _numbers_or_blank(row: Sequence[str], decimal: str, thousands: str | None) -> bool:
-    """True when every cell of ``row`` is a number (:func:`is_number`) or blank."""
-    match = _PATTERNS[(decimal, thousands)].match
-    for cell in row:
-        text = cell.strip()
-        if text and match(text) is None and text.lower() not in _NAN_WORDS:
-            return False
-    return True
 
 
 def _looks_like_units_row(row: Sequence[str]) -> bool:
@@ -222,20 +244,23 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
     InputFileError
         No header row, a header with no data rows, or no table at all.
     """
-    nonblank = [i for i, row in enumerate(rows) if "".join(row).strip()]
+    joined = rows.joined if isinstance(rows, SplitRows) else joined_rows(rows)
+    blank = blank_rows(joined)
+    nonblank = sorted(set(range(len(rows))).difference(blank)) if blank else list(range(len(rows)))
     if not nonblank:
         raise InputFileError("file holds no table (only blank lines); export the rig data again",
                              source=source)
-    sample = [c for i in nonblank[-50:] for c in rows[i]]
+    # The cells of the last 50 non-blank rows (blank rows among them add blank cells, which count for
+    # neither separator).
+    if isinstance(rows, SplitRows):
+        sample = rows.cells_from(nonblank[-50:][0])
+    else:
+        sample = [c for i in nonblank[-50:] for c in rows[i]]
     decimal, thousands = choose_separators(sample, delimiter)
-    numeric = {i: _holds_number(rows[i], decimal, thousands) for i in nonblank}
+    wordy = set(rows_without_number(joined, decimal, thousands)).difference(blank)   # non-blank, no number
     # Data rows: the trailing run of rows holding numbers (blank rows inside are allowed).
-    data_rows = []
-    for i in reversed(nonblank):
-        if not numeric[i]:
-            break
-        data_rows.append(i)
-    if not data_rows:
+    cut = bisect.bisect_right(nonblank, max(wordy, default=-1))
+    if cut == len(nonblank):
         last = nonblank[-1]
         if not complete and len(nonblank) < 2:
             raise InputFileError(f"no complete data row within the first {HEAD_BYTES // 1024} KiB (the "
@@ -247,14 +272,14 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
                                  "recording again with its data", source=source, where=line_of(last))
         # A long file whose head does not end in rows of numbers: name the first line after the
         # header (the first non-blank line) that holds none.
-        second = next(i for i in nonblank[1:] if not numeric[i])
+        second = next(i for i in nonblank[1:] if i in wordy)
         text = delimiter.join(rows[second])
         text = text if len(text) <= 40 else text[:37] + "..."
         raise InputFileError(f"the first {nonblank[-1] + 1} lines do not end in rows of numbers: after the "
                              f"header the table must hold numbers, but {line_of(second)} reads {text!r}; "
                              "check the format or export the data again", source=source, where=line_of(second))
-    first_data = data_rows[-1]
-    above = [i for i in nonblank if i < first_data]
+    first_data = nonblank[cut]
+    above = nonblank[:cut]
     if not above:
         raise InputFileError(f"no header row: {line_of(first_data)} already holds numbers; add a header "
                              "row naming the columns with units, like 'time [s],length [mm],force [N]'",
@@ -262,7 +287,7 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
     names_index = above[-1]
     units_index = None
     if len(above) >= 2 and _looks_like_units_row(rows[names_index]) \
-            and not _looks_like_units_row(rows[above[-2]]) and not numeric[above[-2]] \
+            and not _looks_like_units_row(rows[above[-2]]) and above[-2] in wordy \
             and len(rows[above[-2]]) >= len([c for c in rows[names_index] if c.strip()]):
         units_index, names_index = names_index, above[-2]
     labels = [c.strip() for c in rows[names_index]]
@@ -291,7 +316,7 @@ class TableHead:
 
     lines: list[str]
     delimiter: str
-    rows: list[list[str]]
+    rows: Sequence[list[str]]
     layout: TableLayout
 
 
@@ -327,27 +352,39 @@ def table_head(probe) -> TableHead:
 
 def _analyzed(lines: list[str], probe, *, complete: bool) -> TableHead:
     delimiter = sniff_delimiter(lines)
-    rows = split_rows(lines, delimiter)
+    rows = SplitRows(lines, delimiter)
     layout = analyze_rows(rows, source=probe.path, complete=complete, delimiter=delimiter)
     return TableHead(lines=lines, delimiter=delimiter, rows=rows, layout=layout)
 
 
 def sniff_delimiter(lines: Sequence[str]) -> str:
     """Pick the delimiter under which the last lines split into equally wide numeric rows."""
-    tail = [line for line in lines if line.strip()][-40:]
+    tail = []
+    for line in reversed(lines):
+        if len(tail) == 40:
+            break
+        if line.strip():
+            tail.append(line)
+    tail.reverse()
+    joined = "\n".join(tail)
     best, best_score = ",", (-1, -1)
     for delimiter in DELIMITERS:
-        if not any(delimiter in line for line in tail):
+        if delimiter not in joined:
             score = (0, 1 if tail else 0)       # every line one cell: no table under this delimiter
             if score > best_score:
                 best, best_score = delimiter, score
             continue
-        rows = split_rows(tail, delimiter)
-        decimal, thousands = choose_separators([c for r in rows for c in r], delimiter)
-        widths = [len(r) for r in rows]
-        width = max(set(widths), key=widths.count) if widths else 0
-        numeric_rows = sum(1 for r in rows if len(r) == width and _numbers_or_blank(r, decimal, thousands)
-                           and "".join(r).strip())
+        rows = SplitRows(tail, delimiter)
+        decimal, thousands = choose_separators(rows.cells_from(0), delimiter)
+        texts = rows.joined.split("\n")                  # a row's cells joined by NUL
+        if uniform_number_rows(rows.joined, decimal, thousands):      # all equally wide numeric rows
+            width, numeric_rows = texts[0].count("\x00") + 1, len(texts)
+        else:
+            widths = [text.count("\x00") + 1 for text in texts]     # no line of the tail is empty
+            width = max(set(widths), key=widths.count)
+            numbers = rows_of_numbers(rows.joined, decimal, thousands)
+            numeric_rows = sum(1 for w, text, all_numbers in zip(widths, texts, numbers)
+                               if w == width and all_numbers and text.replace("\x00", "").strip())
         score = (numeric_rows if width > 1 else 0, width)
         if score > best_score:
             best, best_score = delimiter, score

@@ -20,6 +20,8 @@ Only the columns that exist are present, in this order. Metadata travel in
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from actuator_design.errors import ValidationError
@@ -157,20 +159,26 @@ class TimeOrder:
         """
         if len(time) == 0:
             return
-        ids = np.zeros(len(time), dtype=np.int64) if trial is None else trial
-        for trial_id in np.unique(ids):
-            idx = np.flatnonzero(ids == trial_id)
-            t = time[idx]
-            previous = self.last.get(int(trial_id), -np.inf)
-            steps = np.diff(np.concatenate(([previous], t)))
-            bad = np.flatnonzero(steps <= 0)
-            if bad.size:
-                k = int(bad[0])
-                before = previous if k == 0 else t[k - 1]
-                raise ValidationError(f"time does not increase ({t[k]:.9g} s after {before:.9g} s); sort the "
-                                      "rows by time, or give each repeated run its own trial id",
-                                      source=self.source, where=locate(int(idx[k])))
-            self.last[int(trial_id)] = float(t[-1])
+        if trial is None:                        # one trial: every row, in order
+            self._check_trial(0, time, None, locate)
+            return
+        for trial_id in np.unique(trial):
+            idx = np.flatnonzero(trial == trial_id)
+            self._check_trial(int(trial_id), time[idx], idx, locate)
+
+    def _check_trial(self, trial_id: int, t: np.ndarray, idx: np.ndarray | None, locate) -> None:
+        """Check the times ``t`` [s] of one trial, rows ``idx`` of the chunk (None: all), after its
+        earlier rows."""
+        previous = self.last.get(trial_id, -np.inf)
+        steps = np.diff(np.concatenate(([previous], t)))
+        bad = np.flatnonzero(steps <= 0)
+        if bad.size:
+            k = int(bad[0])
+            before = previous if k == 0 else t[k - 1]
+            raise ValidationError(f"time does not increase ({t[k]:.9g} s after {before:.9g} s); sort the "
+                                  "rows by time, or give each repeated run its own trial id",
+                                  source=self.source, where=locate(k if idx is None else int(idx[k])))
+        self.last[trial_id] = float(t[-1])
 
 
 def build_metadata(*, source: str, sha256: str, reader: str, reader_version: str,
@@ -196,6 +204,43 @@ def build_metadata(*, source: str, sha256: str, reader: str, reader_version: str
     if trial is not None:
         meta["trial"] = trial
     return meta
+
+
+_ATOMS = (str, int, float, bool, type(None))
+
+
+def copy_metadata(meta: dict) -> dict:
+    """A deep copy of metadata, as :func:`copy.deepcopy` makes it (shared parts stay shared), faster:
+    the JSON containers (dict, list) are copied here, only other objects go to :func:`copy.deepcopy`.
+
+    Parameters
+    ----------
+    meta : dict
+
+    Returns
+    -------
+    dict
+    """
+    return _copied(meta, {})
+
+
+def _copied(value, memo: dict):
+    if type(value) in _ATOMS:
+        return value
+    found = memo.get(id(value))
+    if found is not None:
+        return found
+    if type(value) is dict:
+        out = memo[id(value)] = {}
+        for key, item in value.items():
+            out[key if type(key) in _ATOMS else _copied(key, memo)] = \
+                item if type(item) in _ATOMS else _copied(item, memo)
+        return out
+    if type(value) is list:
+        out = memo[id(value)] = []
+        out.extend(item if type(item) in _ATOMS else _copied(item, memo) for item in value)
+        return out
+    return copy.deepcopy(value, memo)
 
 
 def combine_metadata(parts: list[dict]) -> dict:
