@@ -69,3 +69,20 @@ def test_analyze_rows_layout_on_a_head_with_preamble_blank_rows_and_a_units_row(
     assert (layout.names_index, layout.units_index, layout.data_index) == (4, 5, 6)
     assert layout.units == ["s", "mm", "N"]
     assert layout.preamble == rows[:4]
+
+
+@pytest.mark.parametrize("mark", ["-", "–", "—", "--", ""])
+def test_a_units_row_may_mark_a_column_without_a_unit(mark):
+    """A lab PC writes '-' under a trial counter or a 0/1 valve line: still the units row, not the names."""
+    rows = [["Zeit", "Length", "Force", "Druck", "Trial"], ["s", "mm", "N", "kPa", mark],
+            ["0,0000", "139,9990", "2,4571", "-3,2733", "1"], ["0,0010", "139,9675", "3,5712", "-1,1755", "1"]]
+    layout = textparse.analyze_rows(rows, source="rig.csv", complete=True, delimiter=";")
+    assert (layout.names_index, layout.units_index, layout.data_index) == (0, 1, 2)
+    assert layout.names == ["Zeit", "Length", "Force", "Druck", "Trial"]
+    assert layout.units == ["s", "mm", "N", "kPa", None]
+
+
+def test_a_row_of_dashes_alone_is_no_units_row():
+    rows = [["time [s]", "force [N]"], ["-", "-"], ["0.0", "1.0"], ["0.1", "1.1"]]
+    layout = textparse.analyze_rows(rows, source="rig.csv", complete=True)
+    assert layout.units_index is None

@@ -201,11 +201,16 @@ def choose_separators(cells: Sequence[str], delimiter: str) -> tuple[str, str | 
     return decimal, thousands
 
 
+#: Cells of a units row that mark a column without a unit (a trial counter, a 0/1 valve line).
+NO_UNIT_CELLS = frozenset({"-", "--", "–", "—"})
+
+
 def _looks_like_units_row(row: Sequence[str]) -> bool:
-    """A units row: every non-empty cell is bracketed like ``(mm)`` or is a unit pint knows."""
+    """A units row: every non-empty cell is bracketed like ``(mm)``, is a unit pint knows, or marks a
+    column without one (:data:`NO_UNIT_CELLS`), and at least one cell is a unit."""
     from actuator_design.units import normalize_unit_text, registry
 
-    cells = [c.strip() for c in row if c.strip()]
+    cells = [c.strip() for c in row if c.strip() and c.strip() not in NO_UNIT_CELLS]
     if not cells:
         return False
     if all(_UNIT_CELL.match(c) for c in cells):
@@ -303,7 +308,7 @@ def analyze_rows(rows: Sequence[Sequence[str]], *, source, complete: bool, delim
             cell = unit_cells[k]
             while len(cell) >= 2 and cell[0] + cell[-1] in ("()", "[]"):
                 cell = cell[1:-1].strip()
-            if units[k] is None and cell:
+            if units[k] is None and cell and cell not in NO_UNIT_CELLS:
                 units[k] = cell
     return TableLayout(names_index=names_index, units_index=units_index, data_index=first_data,
                        names=names, units=units, preamble=[list(rows[i]) for i in range(names_index)],
