@@ -146,17 +146,23 @@ def _trace(table, trial, point, index: int, source: str) -> TrialTrace:
                       window_s=tuple(point.window_s), point=index)
 
 
+def extract_arguments(path: Path, options: PipelineOptions) -> dict:
+    """The keyword arguments of :func:`~actuator_design.work.extract.extract_table` for one recording
+    at ``path`` under ``options`` (protocol, windows, settings, source, the rig profile's protocol)."""
+    from actuator_design.work.rigs.mapping import coerce_profile
+
+    extract, profile = options.extract, options.rig.profile
+    return {"protocol": extract.protocol, "window": list(extract.window or ()) or None,
+            "settings": extract.settings(), "source": str(path),
+            "profile_protocol": coerce_profile(profile).protocol if profile is not None else None}
+
+
 def extract_found(table, path: Path, options: PipelineOptions):
     """The extract stage for one recording, points only: the
     :class:`~actuator_design.domain.points.Extraction` of ``table`` (see :func:`extract_recording`)."""
     from actuator_design.work.extract import extract_table
-    from actuator_design.work.rigs.mapping import coerce_profile
 
-    extract, profile = options.extract, options.rig.profile
-    windows = list(extract.window or ()) or None
-    return extract_table(table, protocol=extract.protocol, window=windows, settings=extract.settings(),
-                         source=str(path),
-                         profile_protocol=coerce_profile(profile).protocol if profile is not None else None)
+    return extract_table(table, **extract_arguments(path, options))
 
 
 def extract_recording(table, path: Path, options: PipelineOptions, first_index: int = 0):
@@ -415,5 +421,5 @@ def _normalization(report: FitReport, built, points, options: PipelineOptions) -
                                     else "as in the table: a table of points is fitted with the forces it holds")}
 
 
-__all__ = ["BenchData", "DISPLAY_ROWS", "extract_found", "extract_points", "extract_recording", "fit_bench",
+__all__ = ["BenchData", "DISPLAY_ROWS", "extract_arguments", "extract_found", "extract_points", "extract_recording", "fit_bench",
            "fit_point_sets", "open_recording", "points_table"]

@@ -67,7 +67,15 @@ class ExtractSettings:
     subtract_passive: bool = True
 
 
-def _rate(meta: dict, time: np.ndarray, source) -> float:
+def sample_rate(meta: dict, time: np.ndarray, source) -> float:
+    """The sample rate [Hz] extraction uses: the metadata's ``sample_rate_hz``, else one over the median
+    positive step of ``time`` [s] (the whole recording's time column).
+
+    Raises
+    ------
+    ValidationError
+        No rate in the metadata and time does not advance.
+    """
     rate = meta.get("sample_rate_hz")
     if rate:
         return float(rate)
@@ -227,23 +235,57 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
         Missing columns, no trials, a window outside the data, a trial without a steady state (the
         message names the trial), a warning under ``settings.strict``, or only work-loop trials.
     """
-    if protocol not in PROTOCOL_CHOICES:
-        raise UsageError(f"unknown protocol '{protocol}'; choose one of {', '.join(PROTOCOL_CHOICES)}")
     settings = settings or ExtractSettings()
     meta = table.attrs.get("actuator_design") or {}
     source = source or meta.get("source") or "table"
-    for column in ("length", "force"):
-        if column not in table:
-            raise ValidationError(f"the table has no {column} column; map it with --map {column}=<channel>",
-                                  source=source)
+    check_request(table.columns, protocol, source)
     if isinstance(window, str) or (window is not None and len(window) == 2
                                    and all(isinstance(w, (int, float)) for w in window)):
         window = [window]
     trials = find_trials(table, windows=window, source=source)
     auto_trials = _auto_trials(table, source) if window else []
-    fallback = (profile_protocol, f"rig profile: protocol = '{profile_protocol}'") if profile_protocol \
-        else metadata_protocol(meta.get("header"))
-    iso, others, skipped = _extract_trials(table, trials, auto_trials, protocol, fallback, settings, source)
+    parts = extract_trials(table, trials, auto_trials, protocol, protocol_fallback(meta, profile_protocol),
+                           settings, source)
+    return reduce_trials(trials, *parts, settings, source)
+
+
+def check_request(columns, protocol: str, source) -> None:
+    """The first step of :func:`extract_table`: refuse an unknown protocol or a table (of ``columns``)
+    without length or force.
+
+    Raises
+    ------
+    UsageError
+        Unknown protocol.
+    ValidationError
+        No ``length`` or no ``force`` column.
+    """
+    if protocol not in PROTOCOL_CHOICES:
+        raise UsageError(f"unknown protocol '{protocol}'; choose one of {', '.join(PROTOCOL_CHOICES)}")
+    for column in ("length", "force"):
+        if column not in columns:
+            raise ValidationError(f"the table has no {column} column; map it with --map {column}=<channel>",
+                                  source=source)
+
+
+def protocol_fallback(meta: dict, profile_protocol: str | None):
+    """``(protocol, evidence)`` that applies in ``"auto"`` mode before the signals: the rig profile's
+    protocol, else the recording's header (``meta["header"]``), else None."""
+    if profile_protocol:
+        return profile_protocol, f"rig profile: protocol = '{profile_protocol}'"
+    return metadata_protocol(meta.get("header"))
+
+
+def reduce_trials(trials, iso, others, skipped, settings: ExtractSettings, source) -> Extraction:
+    """The cross-trial step of :func:`extract_table`: the points of :func:`extract_trials` (every trial's,
+    in trial order) with isometric roles assigned, passive force subtracted and sorted in the order of
+    ``trials``.
+
+    Raises
+    ------
+    ValidationError
+        Every trial was skipped (only work loops).
+    """
     if not iso and not others and skipped:
         raise ValidationError(skipped[0].reason, source=source)
     iso = passive.subtract_passive(isometric.assign_roles(iso, settings.passive_fraction),
@@ -252,12 +294,16 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
     return Extraction(tuple(sorted(iso + others, key=lambda p: index[p.trial])), tuple(skipped))
 
 
-def _extract_trials(table, trials, auto_trials, protocol, fallback, settings, source):
-    """Isometric points, other points and skipped trials of ``trials`` (evidence decided per trial)."""
+def extract_trials(table, trials, auto_trials, protocol, fallback, settings, source):
+    """Isometric points, other points and skipped trials of ``trials`` (evidence decided per trial).
+
+    ``table`` holds the trials' rows (their ``start``/``stop`` index it); its metadata's
+    ``sample_rate_hz``, when set, is the rate (else :func:`sample_rate` of its time column).
+    """
     meta = table.attrs.get("actuator_design") or {}
     table = column_view(table)
     arrays = {c: table[c].to_numpy(dtype=float) for c in ("time", "length", "force", "activation") if c in table}
-    rate = _rate(meta, arrays["time"], source)
+    rate = sample_rate(meta, arrays["time"], source)
     unit = meta.get("activation_unit") if "activation" in table else None
     iso, others, skipped = [], [], []
     for trial in trials:

@@ -5,7 +5,9 @@ Optional and never needed on one machine: ``workers`` starts a
 ``DASK_SCHEDULER_ADDRESS`` environment variable) connects to an existing cluster (Kubernetes, SLURM
 through dask-jobqueue, Coiled). Tasks are coarse: each is a batch of recordings
 (:func:`~actuator_design.work.study.records.extract_batch`), about :data:`TASKS_PER_WORKER` batches per
-worker, because a task costs milliseconds of scheduling. Workers return plain records; the pooled fits
+worker, because a task costs milliseconds of scheduling; a recording too large to hold whole is a plan
+task and one task per row range of it (:mod:`~actuator_design.work.study.split`), whose partial results
+are reduced in the calling process. Workers return plain records; the pooled fits
 run in the calling process on the records in study order, so the table is the in-process one bit for
 bit. :func:`dask_client` is the one way the package gets a cluster (the design search's tasks,
 :mod:`actuator_design.work.design.distributed`, use it too).
@@ -44,8 +46,13 @@ def batches(entries, n_workers: int) -> list[list]:
     return [entries[i:i + size] for i in range(0, len(entries), size)]
 
 
-def map_batches(entries, options, *, workers: int | None = None, scheduler: str | None = None):
-    """Run :func:`~actuator_design.work.study.records.extract_batch` over ``entries`` on Dask.
+def map_batches(entries, options, *, workers: int | None = None, scheduler: str | None = None,
+                split_rows: int | None = None):
+    """Run a study's per-recording stages over ``entries`` on Dask.
+
+    Recordings that :func:`~actuator_design.work.study.split.splits` keeps whole go in batches
+    (:func:`~actuator_design.work.study.records.extract_batch`); each larger one is a plan task, then one
+    task per row range, whose parts are reduced here, where the record is finished (:func:`_split_tasks`).
 
     Parameters
     ----------
@@ -55,11 +62,13 @@ def map_batches(entries, options, *, workers: int | None = None, scheduler: str 
         Worker processes of a local cluster (ignored when a scheduler address is given).
     scheduler : str, optional
         Address of an existing scheduler.
+    split_rows : int, optional
+        Rows of a range of a split recording (0 or None: no file is split).
 
     Yields
     ------
     dict
-        Records as their batches finish (any order).
+        Records as they finish (any order).
 
     Raises
     ------
@@ -67,14 +76,57 @@ def map_batches(entries, options, *, workers: int | None = None, scheduler: str 
         dask.distributed is not installed, or ``workers`` is not positive.
     """
     from actuator_design.work.study.records import extract_batch
+    from actuator_design.work.study.split import plan_file, splits
 
     distributed = require_dask()
+    entries = list(entries)
+    large = [splits(e, options, split_rows) for e in entries]
     with dask_client(workers, scheduler) as client:
         n = worker_count(client, workers)
         options_future = client.scatter(options, broadcast=True)
-        futures = client.map(extract_batch, batches(list(entries), n), options=options_future, pure=False)
-        for future in distributed.as_completed(futures):
-            yield from future.result()
+        whole = [e for e, big in zip(entries, large) if not big]
+        tasks, queue = {}, distributed.as_completed()
+        for future in client.map(extract_batch, batches(whole, n), options=options_future, pure=False):
+            tasks[future.key] = ("batch",)
+            queue.add(future)
+        for entry in (e for e, big in zip(entries, large) if big):
+            future = client.submit(plan_file, entry, options_future, split_rows, pure=False)
+            tasks[future.key] = ("plan", entry)
+            queue.add(future)
+        yield from _split_tasks(client, queue, tasks, options, options_future)
+
+
+def _split_tasks(client, queue, tasks: dict, options, options_future):
+    """Records from the finished futures of ``queue`` (``tasks``: each future's role by key): a batch's
+    records; a plan's range tasks submitted (or its failed record); a file's record once its last
+    range is done."""
+    from actuator_design.work.study.records import extract_batch
+    from actuator_design.work.study.split import extract_range, reduce_record
+
+    for future in queue:
+        role = tasks.pop(future.key)
+        result = future.result()
+        if role[0] == "batch":
+            yield from result
+        elif role[0] == "plan" and result.error:
+            yield reduce_record(role[1], options, result, [])
+        elif role[0] == "plan" and not result.exact:         # table rows are not file rows: whole
+            whole = client.submit(extract_batch, [role[1]], options_future, pure=False)
+            tasks[whole.key] = ("batch",)
+            queue.add(whole)
+        elif role[0] == "plan":
+            state = {"plan": result, "parts": [None] * len(result.ranges), "left": len(result.ranges)}
+            plan_future = client.scatter(result)
+            for k in range(len(result.ranges)):
+                part = client.submit(extract_range, role[1], options_future, plan_future, k, pure=False)
+                tasks[part.key] = ("range", role[1], state, k)
+                queue.add(part)
+        else:
+            _, entry, state, k = role
+            state["parts"][k] = result
+            state["left"] -= 1
+            if not state["left"]:
+                yield reduce_record(entry, options, state["plan"], state["parts"])
 
 
 @contextlib.contextmanager

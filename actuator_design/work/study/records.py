@@ -9,6 +9,7 @@ raised: the study goes on.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -48,8 +49,44 @@ def point_from_record(data: dict) -> BenchPoint:
     return BenchPoint(**data)
 
 
+def new_record(entry: StudyEntry, sha256: str | None = None) -> dict:
+    """A record of ``entry`` before its stages ran (status ``ok``, no points yet)."""
+    return {"entry": entry.to_dict(), "sha256": sha256, "status": "ok", "error": None, "points": [],
+            "skipped": []}
+
+
+@contextlib.contextmanager
+def recorded_failure(record: dict, path: Path):
+    """Run the block; an ActuatorDesignError or OSError it raises makes ``record`` ``failed`` with the
+    one-line error (no points) instead of propagating."""
+    try:
+        yield
+    except (ActuatorDesignError, OSError) as exc:
+        fail(record, exc.one_line() if isinstance(exc, ActuatorDesignError) else f"{path}: {exc}")
+
+
+def fail(record: dict, message: str) -> None:
+    """Mark ``record`` failed with the one-line ``message`` (its points dropped)."""
+    record.update(status="failed", error=message, points=[])
+
+
+def fill(record: dict, found, path: Path) -> None:
+    """Put the points and skipped trials of ``found`` (an Extraction) in ``record``.
+
+    Raises
+    ------
+    ActuatorDesignError
+        No active point was extracted.
+    """
+    record["points"] = [point_record(p) for p in found.points]
+    record["skipped"] = [s.reason for s in found.skipped]
+    if not any(p.role == "active" for p in found.points):
+        raise ActuatorDesignError("no active steady-state point was extracted; check the trials with "
+                                  "`actuator-design extract`", source=path)
+
+
 def extract_entry(entry: StudyEntry, options: PipelineOptions, sha256: str | None = None) -> dict:
-    """Load and extract one recording; failures become a ``failed`` record with the error.
+    """Load and extract one recording (whole); failures become a ``failed`` record with the error.
 
     Parameters
     ----------
@@ -69,19 +106,10 @@ def extract_entry(entry: StudyEntry, options: PipelineOptions, sha256: str | Non
 
     start = time.perf_counter()
     path = Path(entry.file)
-    record = {"entry": entry.to_dict(), "sha256": sha256, "status": "ok", "error": None, "points": [],
-              "skipped": []}
-    try:
+    record = new_record(entry, sha256)
+    with recorded_failure(record, path):
         record["sha256"] = sha256 or file_sha256(path)
-        found = extract_found(open_recording(path, options).table(), path, options)
-        record["points"] = [point_record(p) for p in found.points]
-        record["skipped"] = [s.reason for s in found.skipped]
-        if not any(p.role == "active" for p in found.points):
-            raise ActuatorDesignError("no active steady-state point was extracted; check the trials with "
-                                      "`actuator-design extract`", source=path)
-    except (ActuatorDesignError, OSError) as exc:
-        message = exc.one_line() if isinstance(exc, ActuatorDesignError) else f"{path}: {exc}"
-        record.update(status="failed", error=message, points=[])
+        fill(record, extract_found(open_recording(path, options).table(), path, options), path)
     record["seconds"] = time.perf_counter() - start
     return record
 
@@ -96,5 +124,5 @@ def record_json(record: dict) -> str:
     return json.dumps(record, default=float, allow_nan=True)
 
 
-__all__ = ["RECORD_VERSION", "extract_batch", "extract_entry", "options_key", "point_from_record",
-           "point_record", "record_json", "record_key"]
+__all__ = ["RECORD_VERSION", "extract_batch", "extract_entry", "fail", "fill", "new_record", "options_key",
+           "point_from_record", "point_record", "record_json", "record_key", "recorded_failure"]

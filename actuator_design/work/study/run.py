@@ -3,8 +3,8 @@
 Stages, on the pipeline's own (:mod:`actuator_design.work.bench_fit`, :mod:`actuator_design.work.pipeline`):
 
 1. **per recording** (:mod:`.records`): load and extract, in this process or on Dask
-   (:mod:`.distributed`); a failure is recorded with its error and the study goes on; finished records
-   are reused from the resume cache (:mod:`.cache`);
+   (:mod:`.distributed`), a large recording range by range (:mod:`.split`); a failure is recorded with
+   its error and the study goes on; finished records are reused from the resume cache (:mod:`.cache`);
 2. **per group** (an actuator at a condition): the points of its recordings, in study order, pooled
    into one fit from merged sufficient statistics
    (:func:`~actuator_design.work.bench_fit.fit_point_sets`), the fit's candidate scored against the
@@ -19,7 +19,8 @@ from actuator_design.errors import ActuatorDesignError
 from actuator_design.work.options import PipelineOptions
 from actuator_design.work.study.cache import RecordCache
 from actuator_design.work.study.manifest import check_distinct
-from actuator_design.work.study.records import extract_entry, options_key, point_from_record
+from actuator_design.work.study.records import options_key, point_from_record
+from actuator_design.work.study.split import SPLIT_ROWS, study_record
 
 
 def _digest(entry):
@@ -31,7 +32,7 @@ def _digest(entry):
         return None                                   # extract_entry words the error
 
 
-def _records(entries, options, cache: RecordCache, progress, workers, scheduler):
+def _records(entries, options, cache: RecordCache, progress, workers, scheduler, split_rows):
     """Every entry's record, in study order: cached ones reused, the rest computed (``progress`` is
     called with ``(done, total, failed, cached)`` after each)."""
     digests = [_digest(e) for e in entries]
@@ -56,12 +57,13 @@ def _records(entries, options, cache: RecordCache, progress, workers, scheduler)
         progress(state["done"], len(entries), state["failed"], cached)
     if workers is None and scheduler is None:
         for i in pending:
-            finish(i, extract_entry(entries[i], options, digests[i]))
+            finish(i, study_record(entries[i], options, split_rows, digests[i]))
     else:
         from actuator_design.work.study.distributed import map_batches
 
         where = {entries[i].file: i for i in pending}
-        for record in map_batches([entries[i] for i in pending], options, workers=workers, scheduler=scheduler):
+        for record in map_batches([entries[i] for i in pending], options, workers=workers, scheduler=scheduler,
+                                  split_rows=split_rows):
             finish(where[record["entry"]["file"]], record)
     return records
 
@@ -85,7 +87,8 @@ def _group(actuator, condition, records, options, envelope) -> GroupResult:
 
 
 def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None, progress=None,
-              workers: int | None = None, scheduler: str | None = None) -> StudyResult:
+              workers: int | None = None, scheduler: str | None = None,
+              split_rows: int | None = SPLIT_ROWS) -> StudyResult:
     """Run a study over ``entries`` (stages in the module doc).
 
     Parameters
@@ -102,6 +105,10 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
         Run the per-recording stages on a Dask ``LocalCluster`` of this many processes.
     scheduler : str, optional
         Run them on the Dask cluster at this address.
+    split_rows : int, optional
+        A recording of more rows is split into ranges of about this many rows, extracted one by one
+        (or as tasks on Dask) and reduced into the record of the whole file (:mod:`.split`); 0 or None
+        keeps every file whole.
 
     Returns
     -------
@@ -115,7 +122,8 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
     options = options or PipelineOptions()
     entries = list(entries)
     check_distinct(entries)
-    records = _records(entries, options, RecordCache(cache_dir, options_key(options)), progress, workers, scheduler)
+    records = _records(entries, options, RecordCache(cache_dir, options_key(options)), progress, workers, scheduler,
+                       split_rows)
     members: dict = {}
     for entry, record in zip(entries, records):
         members.setdefault(entry.group, []).append(record)

@@ -1,0 +1,401 @@
+"""Split-and-reduce of one large recording: its trials extracted range by range, bit for bit the whole-file record.
+
+A recording of more than ``split_rows`` rows (:func:`splits`: the parquet footer's row count, or a text
+file's size in bytes as a bound on its rows) is never held whole:
+
+1. **plan** (:func:`plan_file`, one task): the file streamed once by the package's own reader, chunk by
+   chunk (every value validated as a whole read validates it, so a bad file fails with the same one-line
+   error), keeping only what trial detection needs (``time``, and ``trial`` or ``stim``) and the
+   metadata. It finds the trials exactly as
+   :func:`~actuator_design.work.extract.trials.find_trials` does on the whole table, the sample rate
+   exactly as :func:`~actuator_design.work.extract.points.sample_rate` does, and groups consecutive
+   trials into :class:`RowRange` s of about ``split_rows`` rows (a range never cuts a trial);
+2. **extract range** (:func:`extract_range`, one task per range): only the range's rows read (parquet:
+   the row groups outside it are skipped; text: the chunks before it are parsed and dropped, one chunk
+   in memory at a time) and its trials extracted by the package's own per-trial code
+   (:func:`~actuator_design.work.extract.points.extract_trials`), giving their points and skipped
+   trials: the file's partial results;
+3. **reduce** (:func:`reduce_record`): the ranges' partial results in trial order, then the cross-trial
+   step (:func:`~actuator_design.work.extract.points.reduce_trials`: isometric roles, passive
+   subtraction, order), into the record :func:`~actuator_design.work.study.records.extract_entry` gives
+   for the whole file.
+
+Every per-trial computation reads the same values from arrays of the same length as in a whole read,
+so the points are equal float for float. A file stays whole when splitting it would not be exact:
+explicit windows (``extract.window``: a window's baseline may lie in the trial before it), and a file
+whose reader drops rows (blank rows) or numbers them with gaps, so that a table row is not a file row.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from pathlib import Path
+
+import numpy as np
+
+from actuator_design.errors import InputFileError
+from actuator_design.work.study.records import fail, fill, new_record, recorded_failure
+
+#: Default ``split_rows``: a recording of more rows is split into ranges of about this many rows. A
+#: whole-file extraction peaks at about 150 bytes a row (README, "Batch studies"), so a range of 4e6 rows
+#: needs about 0.6 GB, and the plan keeps 16 bytes a row of the whole file (time and stim or trial).
+SPLIT_ROWS = 4_000_000
+#: Rows per chunk of a range task's read (never more than the range itself).
+RANGE_CHUNK_ROWS = 1_000_000
+#: The columns trial detection reads.
+PLAN_COLUMNS = ("time", "trial", "stim")
+
+
+@dataclasses.dataclass(frozen=True)
+class RowRange:
+    """Consecutive trials of a recording: table rows ``[first, stop)``, and the trials (rows of the file)."""
+
+    first: int
+    stop: int
+    trials: tuple
+
+
+@dataclasses.dataclass(frozen=True)
+class SplitPlan:
+    """What the plan pass found in one file (``error``: the one-line error of a file that failed).
+
+    Attributes
+    ----------
+    sha256 : str or None
+    rows : int
+        Table rows of the file.
+    rate_hz : float
+        Sample rate extraction uses [Hz].
+    trials : tuple of Trial
+        Every trial, in order.
+    ranges : tuple of RowRange
+    exact : bool
+        Table rows are file rows (else the file is extracted whole, :func:`split_entry`).
+    error : str or None
+    seconds : float
+    """
+
+    sha256: str | None
+    rows: int = 0
+    rate_hz: float = 0.0
+    trials: tuple = ()
+    ranges: tuple = ()
+    exact: bool = True
+    error: str | None = None
+    seconds: float = 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class RangePart:
+    """The partial result of one range: its trials' isometric points, other points and skipped trials.
+
+    Attributes
+    ----------
+    first, stop : int
+        Table rows of the range.
+    rows_held : int
+        Rows of the table the range was extracted from (``stop - first``).
+    rows_decoded : int
+        Rows the reader decoded to get them (parquet: the row groups read; text: every row up to ``stop``).
+    iso, others, skipped : tuple
+    error : str or None
+        The first trial's one-line error, when one failed.
+    seconds : float
+    """
+
+    first: int
+    stop: int
+    rows_held: int = 0
+    rows_decoded: int = 0
+    iso: tuple = ()
+    others: tuple = ()
+    skipped: tuple = ()
+    error: str | None = None
+    seconds: float = 0.0
+
+
+def splits(entry, options, split_rows: int | None) -> bool:
+    """True when ``entry``'s file is split: ``split_rows`` positive, no explicit windows, and the file
+    larger than ``split_rows`` rows (a parquet footer's row count; else its size in bytes, which bounds
+    a text file's rows). An unreadable file is not split (the whole-file stage words its error)."""
+    if not split_rows or split_rows < 1 or options.extract.window:
+        return False
+    path = Path(entry.file)
+    try:
+        with open(path, "rb") as handle:
+            parquet = handle.read(4) == b"PAR1"
+        if parquet:
+            import pyarrow.parquet as pq
+
+            return pq.ParquetFile(path).metadata.num_rows > split_rows
+        return path.stat().st_size > split_rows
+    except Exception:  # noqa: BLE001 - any unreadable file: the whole-file stage reports it
+        return False
+
+
+def _prepared(path: Path, options):
+    """The rig file opened and mapped by the package's importer (one :class:`PreparedFile`) and its metadata."""
+    from actuator_design.work.rigs.bench import prepare
+
+    rig = options.rig
+    prepared, metadata = prepare(path, format=rig.reader, mapping=list(rig.mapping) if rig.mapping else None,
+                                 profile=rig.profile)
+    return prepared[0], metadata
+
+
+def _counted(item, seen: dict):
+    """``item`` whose reader records in ``seen`` whether its chunks number the file's rows without gaps."""
+    if item.rows is not None:
+        seen.update(rows=len(item.rows), gaps=False)
+        return item
+    read_chunks = item.source.read_chunks
+
+    def read(names, chunksize):
+        for chunk in read_chunks(names, chunksize):
+            seen["gaps"] |= chunk.start_row != seen["rows"]
+            seen["rows"] += len(chunk)
+            yield chunk
+
+    seen.update(rows=0, gaps=False)
+    return dataclasses.replace(item, source=dataclasses.replace(item.source, read_chunks=read))
+
+
+def _detection_table(path: Path, options):
+    """One streaming pass: the detection columns of the whole file with the metadata in ``attrs``, its
+    tidy columns, and whether its table rows are its file rows."""
+    import pandas as pd
+
+    from actuator_design.work.rigs.bench import DEFAULT_CHUNKSIZE, _stream_arrays, output_columns
+    from actuator_design.work.rigs.tidy import ATTRS_KEY
+
+    item, metadata = _prepared(path, options)
+    seen: dict = {}
+    columns = output_columns([item])
+    kept = [c for c in PLAN_COLUMNS if c in columns]
+    parts = {c: [] for c in kept}
+    for data, _ in _stream_arrays([_counted(item, seen)], DEFAULT_CHUNKSIZE):
+        for c in kept:
+            parts[c].append(data[c])
+    table = pd.DataFrame({c: np.concatenate(v) for c, v in parts.items()}, copy=False)
+    table.attrs = {ATTRS_KEY: metadata}
+    return table, columns, not seen["gaps"] and seen["rows"] == len(table)
+
+
+def row_ranges(trials, split_rows: int) -> tuple:
+    """Consecutive ``trials`` grouped into :class:`RowRange` s of at least ``split_rows`` rows each
+    (the last may be shorter), never cutting a trial."""
+    ranges, group = [], []
+    for trial in trials:
+        group.append(trial)
+        if group[-1].stop - group[0].start >= split_rows:
+            ranges.append(RowRange(group[0].start, group[-1].stop, tuple(group)))
+            group = []
+    if group:
+        ranges.append(RowRange(group[0].start, group[-1].stop, tuple(group)))
+    return tuple(ranges)
+
+
+def plan_file(entry, options, split_rows: int, sha256: str | None = None) -> SplitPlan:
+    """The plan of one file (module doc, step 1); a failure is the plan's ``error``.
+
+    Parameters
+    ----------
+    entry : StudyEntry
+    options : PipelineOptions
+    split_rows : int
+        Rows of a range (at least; a trial is never cut).
+    sha256 : str, optional
+        The file's digest when already known.
+
+    Returns
+    -------
+    SplitPlan
+    """
+    from actuator_design.digest import file_sha256
+    from actuator_design.work.bench_fit import extract_arguments
+    from actuator_design.work.extract.points import check_request, sample_rate
+    from actuator_design.work.extract.trials import find_trials
+
+    start = time.perf_counter()
+    path = Path(entry.file)
+    record = new_record(entry, sha256)
+    plan = None
+    with recorded_failure(record, path):
+        record["sha256"] = sha256 or file_sha256(path)
+        table, columns, exact = _detection_table(path, options)
+        arguments = extract_arguments(path, options)
+        check_request(columns, arguments["protocol"], arguments["source"])
+        trials = find_trials(table, source=arguments["source"])
+        rate = sample_rate(table.attrs["actuator_design"], table["time"].to_numpy(dtype=float), arguments["source"])
+        plan = SplitPlan(record["sha256"], len(table), rate, tuple(trials), row_ranges(trials, split_rows), exact)
+    if plan is None:
+        plan = SplitPlan(record["sha256"], error=record["error"])
+    return dataclasses.replace(plan, seconds=time.perf_counter() - start)
+
+
+def _parquet_reader(path: Path, source, first: int, stop: int, decoded: list):
+    """``read_chunks`` of a parquet file over only the row groups that hold rows ``[first, stop)``
+    (the rows it decodes added to ``decoded[0]``)."""
+    import pyarrow.parquet as pq
+
+    from actuator_design.work.rigs.parquet import float64_values
+    from actuator_design.work.rigs.source import RawChunk, row_locator
+
+    handle = pq.ParquetFile(path)
+    groups, row, group_start = [], 0, None
+    for g in range(handle.metadata.num_row_groups):
+        n = handle.metadata.row_group(g).num_rows
+        if row < stop and row + n > first:
+            groups.append(g)
+            group_start = row if group_start is None else group_start
+        row += n
+    labels = {c.name: c.label for c in source.channels}
+
+    def read(names, chunksize):
+        start = group_start or 0
+        try:
+            for batch in handle.iter_batches(batch_size=chunksize, row_groups=groups,
+                                             columns=[labels[n] for n in names]):
+                decoded[0] += batch.num_rows
+                yield RawChunk({n: float64_values(batch.column(labels[n])) for n in names}, start,
+                               row_locator(start))
+                start += batch.num_rows
+        except Exception as exc:  # noqa: BLE001 - damaged pages surface while decoding
+            raise InputFileError(f"parquet data cannot be read ({type(exc).__name__}); the file is damaged",
+                                 source=path) from None
+
+    return read
+
+
+def _ranged(item, path: Path, first: int, stop: int, decoded: list):
+    """``item`` whose reader gives only file rows ``[first, stop)``, in chunks of at most
+    :data:`RANGE_CHUNK_ROWS` rows."""
+    from actuator_design.work.rigs.source import RawChunk
+
+    if item.rows is not None:
+        whole = item.rows
+        read_chunks = lambda names, chunksize: iter([whole])  # noqa: E731 - the rows read when opened
+    elif item.source.format == "parquet":
+        read_chunks = _parquet_reader(path, item.source, first, stop, decoded)
+    else:
+        read_chunks = item.source.read_chunks
+
+    def read(names, chunksize):
+        for chunk in read_chunks(names, chunksize):
+            if item.source.format != "parquet":
+                decoded[0] += len(chunk)
+            a, b = max(first - chunk.start_row, 0), min(stop - chunk.start_row, len(chunk))
+            if b > a:
+                yield RawChunk({k: v[a:b] for k, v in chunk.data.items()}, chunk.start_row + a,
+                               (lambda base, shift: (lambda i: base(shift + i)))(chunk.locate, a))
+            if chunk.start_row + len(chunk) >= stop:
+                return
+
+    source = dataclasses.replace(item.source, read_chunks=read)
+    return dataclasses.replace(item, source=source, rows=None)
+
+
+def _range_table(path: Path, options, row_range: RowRange, rate_hz: float, decoded: list):
+    """The table of the range's rows, its metadata carrying the whole file's sample rate."""
+    import pandas as pd
+
+    from actuator_design.work.rigs.bench import _stream_arrays, output_columns
+    from actuator_design.work.rigs.tidy import ATTRS_KEY
+
+    item, metadata = _prepared(path, options)
+    columns = output_columns([item])
+    ranged = _ranged(item, path, row_range.first, row_range.stop, decoded)
+    chunk_rows = max(1, min(RANGE_CHUNK_ROWS, row_range.stop - row_range.first))
+    chunks = [data for data, _ in _stream_arrays([ranged], chunk_rows)]
+    table = pd.DataFrame({c: np.concatenate([d[c] for d in chunks]) for c in columns}, copy=False)
+    table.attrs = {ATTRS_KEY: dict(metadata, sample_rate_hz=rate_hz)}
+    return table
+
+
+def extract_range(entry, options, plan: SplitPlan, index: int) -> RangePart:
+    """The partial result of the plan's range ``index`` (module doc, step 2); a failure is its ``error``.
+
+    Parameters
+    ----------
+    entry : StudyEntry
+    options : PipelineOptions
+    plan : SplitPlan
+    index : int
+
+    Returns
+    -------
+    RangePart
+    """
+    from actuator_design.work.bench_fit import extract_arguments
+    from actuator_design.work.extract.points import extract_trials, protocol_fallback
+
+    start = time.perf_counter()
+    path = Path(entry.file)
+    row_range = plan.ranges[index]
+    record, decoded, part = new_record(entry), [0], None
+    with recorded_failure(record, path):
+        table = _range_table(path, options, row_range, plan.rate_hz, decoded)
+        arguments = extract_arguments(path, options)
+        shift = row_range.first
+        trials = [dataclasses.replace(t, start=t.start - shift, stop=t.stop - shift,
+                                      active_start=t.active_start - shift, active_stop=t.active_stop - shift)
+                  for t in row_range.trials]
+        fallback = protocol_fallback(table.attrs["actuator_design"], arguments["profile_protocol"])
+        iso, others, skipped = extract_trials(table, trials, [], arguments["protocol"], fallback,
+                                              arguments["settings"], arguments["source"])
+        part = RangePart(row_range.first, row_range.stop, len(table), decoded[0], tuple(iso), tuple(others),
+                         tuple(skipped))
+    if part is None:
+        part = RangePart(row_range.first, row_range.stop, rows_decoded=decoded[0], error=record["error"])
+    return dataclasses.replace(part, seconds=time.perf_counter() - start)
+
+
+def reduce_record(entry, options, plan: SplitPlan, parts) -> dict:
+    """The record of the file from its plan and its ranges' parts in range order (module doc, step 3);
+    ``seconds`` is the sum of the tasks' seconds."""
+    from actuator_design.work.bench_fit import extract_arguments
+    from actuator_design.work.extract.points import reduce_trials
+
+    start = time.perf_counter()
+    path = Path(entry.file)
+    record = new_record(entry, plan.sha256)
+    failed = plan.error or next((p.error for p in parts if p.error), None)
+    if failed:
+        fail(record, failed)
+    else:
+        arguments = extract_arguments(path, options)
+        with recorded_failure(record, path):
+            found = reduce_trials(list(plan.trials), [p for part in parts for p in part.iso],
+                                  [p for part in parts for p in part.others],
+                                  [s for part in parts for s in part.skipped], arguments["settings"],
+                                  arguments["source"])
+            fill(record, found, path)
+    record["seconds"] = plan.seconds + sum(p.seconds for p in parts) + time.perf_counter() - start
+    return record
+
+
+def split_entry(entry, options, split_rows: int, sha256: str | None = None) -> dict:
+    """The record of one file by plan, ranges and reduce in this process, one range in memory at a
+    time (a file whose table rows are not its file rows is extracted whole)."""
+    from actuator_design.work.study.records import extract_entry
+
+    plan = plan_file(entry, options, split_rows, sha256)
+    if plan.error is None and not plan.exact:
+        return extract_entry(entry, options, plan.sha256)
+    parts = [] if plan.error else [extract_range(entry, options, plan, k) for k in range(len(plan.ranges))]
+    return reduce_record(entry, options, plan, parts)
+
+
+def study_record(entry, options, split_rows: int | None, sha256: str | None = None) -> dict:
+    """The record of one recording in this process: split (:func:`split_entry`) when :func:`splits`
+    says so, else whole (:func:`~actuator_design.work.study.records.extract_entry`)."""
+    from actuator_design.work.study.records import extract_entry
+
+    if splits(entry, options, split_rows):
+        return split_entry(entry, options, split_rows, sha256)
+    return extract_entry(entry, options, sha256)
+
+
+__all__ = ["PLAN_COLUMNS", "RANGE_CHUNK_ROWS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
+           "extract_range", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits", "study_record"]
