@@ -300,7 +300,7 @@ def search_designs(space, *, budget: int | None = None, seed: int | None = None,
 
 
 def study(sources, *, pattern: str | None = None, cache=None, workers: int | None = None,
-          scheduler: str | None = None, progress=None, **options):
+          scheduler: str | None = None, progress=None, split_rows: int | None = None, **options):
     """A batch study: every recording extracted once, pooled per actuator and condition, scored and ranked.
 
     Parameters
@@ -317,6 +317,10 @@ def study(sources, *, pattern: str | None = None, cache=None, workers: int | Non
         cluster at ``scheduler`` (extra ``[dask]``).
     progress : callable, optional
         ``progress(done, total, failed, cached)`` after each recording.
+    split_rows : int, optional
+        A recording of more rows is split into ranges of about this many rows (whole trials), extracted
+        one range at a time (tasks on Dask) and reduced into the whole file's record, bit for bit
+        (default :data:`~actuator_design.work.study.split.SPLIT_ROWS`; 0 keeps every file whole).
     **options
         The options of :func:`fit` and :func:`check` (``lo`` [m], ``law``, ``protocol``, ``envelope``, ...).
 
@@ -331,8 +335,10 @@ def study(sources, *, pattern: str | None = None, cache=None, workers: int | Non
 
     items = list(sources) if isinstance(sources, (list, tuple)) else [sources]
     entries = [entry for item in items for entry in find_entries(item, pattern)]
+    from actuator_design.work.study.split import SPLIT_ROWS
+
     return run_study(entries, _options(**options), cache_dir=cache, progress=progress, workers=workers,
-                     scheduler=scheduler)
+                     scheduler=scheduler, split_rows=SPLIT_ROWS if split_rows is None else split_rows)
 
 
 __all__ = ["assess", "check", "envelope", "extract", "fit", "fit_force_length", "fit_force_velocity",

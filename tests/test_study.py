@@ -94,8 +94,8 @@ def test_an_interrupted_study_resumes_without_redoing_finished_files(archive, in
         ad.study(archive, lo=LO_M, cache=tmp_path, progress=interrupt)
     assert len(list(tmp_path.glob("*.json"))) == 100
     calls = []
-    original = run.extract_entry
-    monkeypatch.setattr(run, "extract_entry", lambda entry, *a: calls.append(entry.file) or original(entry, *a))
+    original = run.study_record
+    monkeypatch.setattr(run, "study_record", lambda entry, *a: calls.append(entry.file) or original(entry, *a))
     resumed = ad.study(archive, lo=LO_M, cache=tmp_path)
     assert len(calls) == 100
     assert sum(bool(r["cached"]) for r in resumed.records) == 100

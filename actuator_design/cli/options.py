@@ -22,6 +22,7 @@ import typer
 
 from actuator_design.cli.common import LiteratureOption
 from actuator_design.cli.rig_options import MapOption, ProfileOption, SheetOption, profile_with_sheet
+from actuator_design.work.study.split import SPLIT_ROWS
 
 #: Flags of each group, for the consistency test and the README.
 RIG_OPTIONS = ("--reader", "--map", "--profile", "--sheet")
@@ -94,6 +95,11 @@ WorkersOption = typer.Option(None, "--workers", metavar="N",
 SchedulerOption = typer.Option(None, "--scheduler", metavar="ADDRESS", envvar="DASK_SCHEDULER_ADDRESS",
                                help="Run the work on the Dask cluster at ADDRESS (default: "
                                     "DASK_SCHEDULER_ADDRESS; extra [dask]).")
+
+SplitRowsOption = typer.Option(SPLIT_ROWS, "--split-rows", metavar="N", min=0,
+                               help="Split a recording of more than N rows into ranges of about N rows (whole "
+                                    "trials), extracted one at a time (or as Dask tasks) and reduced into the "
+                                    "whole file's result, bit for bit; 0 keeps every file whole.")
 
 
 def check_dask(workers: Optional[int], scheduler: Optional[str]) -> None:
@@ -241,5 +247,5 @@ def compare_settings(precision: str, tolerance: float, min_coverage: float, peak
 
 
 __all__ = ["MapOption", "ProfileOption", "SheetOption", "RIG_OPTIONS", "EXTRACT_OPTIONS", "FIT_OPTIONS", "ENVELOPE_OPTIONS", "COMPARE_OPTIONS",
-           "DASK_OPTIONS", "WorkersOption", "SchedulerOption", "check_dask", "compare_settings", "envelope_options", "extract_options", "fit_options", "reader_name",
+           "DASK_OPTIONS", "WorkersOption", "SchedulerOption", "SplitRowsOption", "check_dask", "compare_settings", "envelope_options", "extract_options", "fit_options", "reader_name",
            "rig_options", "deprecated"]

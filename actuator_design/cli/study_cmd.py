@@ -62,6 +62,7 @@ def command(
                                 help="Outputs, comma-separated: parquet, csv, html, pdf."),
     workers: Optional[int] = o.WorkersOption,
     scheduler: Optional[str] = o.SchedulerOption,
+    split_rows: int = o.SplitRowsOption,
     resume: bool = typer.Option(True, "--resume/--no-resume",
                                 help="Reuse finished recordings from the cache (keyed by SHA-256 and options)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
@@ -96,9 +97,10 @@ def command(
     One process reads every recording once (no per-file start-up), extracts its steady-state points,
     pools the points of each actuator at each condition into one fit (eq 1 and Hill's eq 2 of Klute
     et al. 2002, from merged sufficient statistics), scores it against the envelope and ranks the
-    groups. A failing recording is recorded with its error and the study goes on. Finished recordings
-    are cached next to the outputs, keyed by their SHA-256 and the rig and extract options, so an
-    interrupted study resumes where it stopped. Exit codes: 0 ok, 1 some recording or group failed,
+    groups. A recording of more than --split-rows rows is extracted range by range (whole trials) and
+    reduced into the same result. A failing recording is recorded with its error and the study goes on.
+    Finished recordings are cached next to the outputs, keyed by their SHA-256 and the rig and extract
+    options, so an interrupted study resumes where it stopped. Exit codes: 0 ok, 1 some recording or group failed,
     2 usage (also --workers/--scheduler without the [dask] extra), 3 bad manifest (before any work),
     5 output not written.
     """
@@ -124,7 +126,8 @@ def command(
         bar.start()
     try:
         result = run_study(entries, options, cache_dir=output / ".study-cache" if resume else None,
-                           progress=update, workers=workers, scheduler=scheduler)
+                           progress=update, workers=workers, scheduler=scheduler,
+                           split_rows=split_rows)
     finally:
         if bar is not None:
             bar.stop()

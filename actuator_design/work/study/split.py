@@ -32,12 +32,10 @@ import dataclasses
 import time
 from pathlib import Path
 
-import numpy as np
-
 from actuator_design.errors import InputFileError
 from actuator_design.work.study.records import fail, fill, new_record, recorded_failure
 
-#: Default ``split_rows``: a recording of more rows is split into ranges of about this many rows. A
+#: Default ``split_rows`` (the CLI's ``--split-rows``): a recording of more rows is split into ranges of about this many rows. A
 #: whole-file extraction peaks at about 150 bytes a row (README, "Batch studies"), so a range of 4e6 rows
 #: needs about 0.6 GB, and the plan keeps 16 bytes a row of the whole file (time and stim or trial).
 SPLIT_ROWS = 4_000_000
@@ -164,6 +162,7 @@ def _counted(item, seen: dict):
 def _detection_table(path: Path, options):
     """One streaming pass: the detection columns of the whole file with the metadata in ``attrs``, its
     tidy columns, and whether its table rows are its file rows."""
+    import numpy as np
     import pandas as pd
 
     from actuator_design.work.rigs.bench import DEFAULT_CHUNKSIZE, _stream_arrays, output_columns
@@ -298,6 +297,7 @@ def _ranged(item, path: Path, first: int, stop: int, decoded: list):
 
 def _range_table(path: Path, options, row_range: RowRange, rate_hz: float, decoded: list):
     """The table of the range's rows, its metadata carrying the whole file's sample rate."""
+    import numpy as np
     import pandas as pd
 
     from actuator_design.work.rigs.bench import _stream_arrays, output_columns
