@@ -1,0 +1,245 @@
+"""A large recording split into row ranges of whole trials, extracted range by range and reduced: the record,
+the study table and the pooled fits are the whole-file ones bit for bit, in process and on Dask; a range
+task reads only its rows; bad files fail with the whole file's one-line error."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import actuator_design as ad
+from actuator_design.domain.study_entry import StudyEntry
+from actuator_design.work.extract.trials import find_trials
+from actuator_design.work.options import ExtractOptions, PipelineOptions
+from actuator_design.work.rigs import read_bench
+from actuator_design.work.study import split
+from actuator_design.work.study.records import extract_entry
+from study_fixtures import LENGTHS, LO_M, LOADS, isometric_trial, release_trial, write_recording
+
+OPTIONS = PipelineOptions()
+#: Rows of a parquet row group in the fixtures (a trial is 550 rows: a range spans one to a few groups).
+ROW_GROUP = 400
+FITTED = ["k1", "k2", "k3", "lo [m]", "f0 [N]", "a_rel", "b_rel", "v0 [m/s]", "rms [N]", "r2", "n"]
+
+
+def _parquet_copy(csv: Path) -> Path:
+    """The CSV recording as a rig's parquet export: the same columns and units, small row groups."""
+    path = csv.with_suffix(".parquet")
+    pd.read_csv(csv).to_parquet(path, index=False, row_group_size=ROW_GROUP)
+    return path
+
+
+def _recordings(root: Path, seed: int, actuator: str, pressure: float) -> dict:
+    """An isometric series (15 holds) and quick releases (10 loads) of ``actuator``, CSV and parquet."""
+    rng = np.random.default_rng(seed)
+    root.mkdir(parents=True, exist_ok=True)
+    iso = write_recording(root / f"{actuator}_iso.csv", [isometric_trial(rng, actuator, pressure, l)
+                                                          for l in LENGTHS * 3])
+    rel = write_recording(root / f"{actuator}_rel.csv", [release_trial(rng, actuator, pressure, f)
+                                                          for f in LOADS * 2])
+    return {"iso.csv": iso, "rel.csv": rel, "iso.parquet": _parquet_copy(iso), "rel.parquet": _parquet_copy(rel)}
+
+
+def _jittered(csv: Path, rng) -> Path:
+    """The recording with the time stamps of a jittery acquisition clock (up to 3 us off the 1 ms grid):
+    no rate is declared, so extraction takes one over the median step of the whole time column."""
+    frame = pd.read_csv(csv)
+    frame["time [s]"] += rng.uniform(-3e-6, 3e-6, len(frame))
+    path = csv.with_name(csv.stem + "_jitter.csv")
+    frame.to_csv(path, index=False)
+    return path
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    found = _recordings(tmp_path_factory.mktemp("split"), 7, "pam-a", 600)
+    return dict(found, **{"jitter.csv": _jittered(found["rel.csv"], np.random.default_rng(8))})
+
+
+def _entry(path) -> StudyEntry:
+    return StudyEntry(file=str(path), actuator="pam-a", condition="600 kPa", trial=Path(path).name)
+
+
+def _same(a: dict, b: dict) -> None:
+    """Records equal field for field (floats exactly), but for the seconds the stages took."""
+    assert {k: v for k, v in a.items() if k != "seconds"} == {k: v for k, v in b.items() if k != "seconds"}
+
+
+@pytest.mark.parametrize("name", ["iso.csv", "rel.csv", "iso.parquet", "rel.parquet", "jitter.csv"])
+@pytest.mark.parametrize("split_rows", [1, 1200, 2000])
+def test_the_split_record_is_the_whole_file_record(files, name, split_rows):
+    entry = _entry(files[name])
+    whole = extract_entry(entry, OPTIONS)
+    plan = split.plan_file(entry, OPTIONS, split_rows)
+    assert whole["status"] == "ok" and len(whole["points"]) >= 10
+    assert plan.error is None and plan.exact and len(plan.ranges) >= 3
+    if split_rows == 1:                                   # ranges of one trial each
+        assert len(plan.ranges) == len(plan.trials)
+    assert [t for r in plan.ranges for t in r.trials] == list(plan.trials)
+    assert all(a.stop == b.first for a, b in zip(plan.ranges, plan.ranges[1:]))
+    _same(split.split_entry(entry, OPTIONS, split_rows), whole)
+
+
+@pytest.mark.parametrize("name", ["rel.parquet", "jitter.csv"])
+def test_the_plan_finds_the_whole_tables_trials_and_rate(files, name):
+    table = read_bench(files[name])
+    plan = split.plan_file(_entry(files[name]), OPTIONS, 2000)
+    assert plan.trials == tuple(find_trials(table, source=str(files[name])))
+    time = table["time"].to_numpy()
+    if name == "jitter.csv":                           # no declared rate: the whole file's median step
+        assert table.attrs["actuator_design"]["sample_rate_hz"] is None
+        assert plan.rate_hz == 1.0 / np.median(np.diff(time)) != 1.0 / np.median(np.diff(time[:3000]))
+    else:
+        assert plan.rate_hz == table.attrs["actuator_design"]["sample_rate_hz"] == 1000.0
+    assert plan.rows == len(table)
+
+
+@pytest.mark.parametrize("name", ["iso.csv", "iso.parquet"])
+def test_a_range_task_holds_only_its_rows(files, name, monkeypatch):
+    """Parquet: only the row groups of the range are decoded; text (streamed, as files above the
+    whole-read size are): nothing after the range is parsed; both hold exactly the range's rows."""
+    from actuator_design.work.rigs import bench
+
+    monkeypatch.setattr(bench, "WHOLE_READ_BYTES", 0)     # stream the text file as a large one is
+    monkeypatch.setattr(split, "RANGE_CHUNK_ROWS", 300)
+    entry, table = _entry(files[name]), read_bench(files[name])
+    plan = split.plan_file(entry, OPTIONS, 1500)
+    for k, row_range in enumerate(plan.ranges):
+        part = split.extract_range(entry, OPTIONS, plan, k)
+        assert part.error is None and part.rows_held == row_range.stop - row_range.first
+        if name.endswith(".parquet"):
+            assert part.rows_decoded <= row_range.stop - row_range.first + 2 * ROW_GROUP
+        else:
+            assert row_range.stop <= part.rows_decoded < row_range.stop + 300
+        decoded = [0]
+        rows = split._range_table(Path(entry.file), OPTIONS, row_range, plan.rate_hz, decoded)
+        expected = table.iloc[row_range.first:row_range.stop].reset_index(drop=True)
+        pd.testing.assert_frame_equal(rows, expected, check_exact=True)
+
+
+def _bad_files(root: Path) -> dict:
+    rng = np.random.default_rng(3)
+    root.mkdir(parents=True, exist_ok=True)
+    bad = {"no trials": root / "no_trials.csv"}
+    bad["no trials"].write_text("time [s],length [mm],force [N]\n0,200,1\n0.001,200,1\n", encoding="utf-8")
+    # a release after fifteen holds: classified from its signals it is a ramp that never moves (16th trial)
+    bad["trial 16 fails"] = write_recording(root / "mixed.csv", [isometric_trial(rng, "pam-a", 600, l)
+                                                                for l in LENGTHS * 3]
+                                            + [release_trial(rng, "pam-a", 600, 0.3)])
+    text = write_recording(root / "text.csv", [isometric_trial(rng, "pam-a", 600, l) for l in LENGTHS * 2])
+    lines = text.read_text(encoding="utf-8").splitlines()
+    lines[4000] = lines[4000].rsplit(",", 2)[0] + ",n/a,0"                    # a text cell in force
+    bad["text cell"] = root / "text_cell.csv"
+    bad["text cell"].write_text("\n".join(lines) + "\n", encoding="utf-8")
+    lines = text.read_text(encoding="utf-8").splitlines()
+    lines[3001], lines[3002] = lines[3002], lines[3001]                        # time goes back
+    bad["time back"] = root / "time_back.csv"
+    bad["time back"].write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return bad
+
+
+@pytest.fixture(scope="module")
+def bad(tmp_path_factory):
+    return _bad_files(tmp_path_factory.mktemp("bad"))
+
+
+@pytest.mark.parametrize("kind", ["no trials", "trial 16 fails", "text cell", "time back"])
+def test_a_bad_file_fails_with_the_whole_files_one_line_error(bad, kind):
+    entry = _entry(bad[kind])
+    whole = extract_entry(entry, OPTIONS)
+    assert split.splits(entry, OPTIONS, 10)
+    record = split.split_entry(entry, OPTIONS, 10)
+    assert whole["status"] == "failed" and whole["points"] == [] and "\n" not in whole["error"]
+    _same(record, whole)
+
+
+def test_a_file_whose_reader_drops_rows_is_extracted_whole(files, tmp_path):
+    """A blank row (every cell empty) is dropped by the importer: table rows are no longer file rows."""
+    lines = files["iso.csv"].read_text(encoding="utf-8").splitlines()
+    lines.insert(2000, ",,,")
+    path = tmp_path / "blank.csv"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    entry = _entry(path)
+    assert not split.plan_file(entry, OPTIONS, 1000).exact
+    _same(split.split_entry(entry, OPTIONS, 1000), extract_entry(entry, OPTIONS))
+
+
+def test_which_files_split(files):
+    rows = len(read_bench(files["iso.parquet"]))                             # 15 trials of 550 rows
+    size = files["iso.csv"].stat().st_size
+    assert split.splits(_entry(files["iso.parquet"]), OPTIONS, rows - 1)
+    assert not split.splits(_entry(files["iso.parquet"]), OPTIONS, rows)      # parquet: rows in the footer
+    assert split.splits(_entry(files["iso.csv"]), OPTIONS, size - 1)
+    assert not split.splits(_entry(files["iso.csv"]), OPTIONS, size)          # text: bytes bound the rows
+    assert not split.splits(_entry(files["iso.csv"]), OPTIONS, 0)
+    windowed = PipelineOptions(extract=ExtractOptions(window=("0.2:0.4",)))
+    assert not split.splits(_entry(files["iso.csv"]), windowed, 1)            # explicit windows: whole
+
+
+@pytest.fixture(scope="module")
+def manifest(tmp_path_factory, bad):
+    """Two actuators' recordings, CSV and parquet, and one bad file: a small study of large files."""
+    root = tmp_path_factory.mktemp("study")
+    rows = []
+    for seed, (actuator, pressure) in enumerate([("pam-a", 600), ("pam-b", 400)]):
+        for name, path in _recordings(root / actuator, seed, actuator, pressure).items():
+            rows.append(f"{actuator}/{path.name},{actuator},{pressure} kPa,{name}")
+    bad_copy = root / "mixed.csv"
+    bad_copy.write_bytes(bad["trial 16 fails"].read_bytes())
+    rows.append(f"mixed.csv,pam-a,600 kPa,mixed")
+    path = root / "manifest.csv"
+    path.write_text("file,actuator,condition,trial\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    return path
+
+
+def _table(result):
+    frame = result.to_frame()
+    return frame[[c for c in frame.columns if c not in ("seconds [s]", "cached")]]
+
+
+def _groups(result):
+    frame = result.to_frame()
+    return frame[frame.level == "group"].set_index(["actuator", "condition", "part"]).sort_index()[FITTED]
+
+
+@pytest.fixture(scope="module")
+def unsplit(manifest):
+    return ad.study(manifest, lo=LO_M, split_rows=0)
+
+
+def test_a_split_study_is_the_unsplit_study_bit_for_bit(manifest, unsplit):
+    result = ad.study(manifest, lo=LO_M, split_rows=1200)
+    assert len(result.groups) == 2 and all(g.fit is not None for g in result.groups)
+    assert [r["status"] for r in result.records].count("failed") == 1
+    pd.testing.assert_frame_equal(_table(result), _table(unsplit), check_exact=True)
+    pd.testing.assert_frame_equal(_groups(result), _groups(unsplit), check_exact=True)
+
+
+def test_a_split_study_on_dask_is_the_unsplit_study_bit_for_bit(manifest, unsplit):
+    pytest.importorskip("distributed")
+    result = ad.study(manifest, lo=LO_M, split_rows=1200, workers=2)
+    failed = [r for r in result.records if r["status"] == "failed"]
+    assert len(failed) == 1 and "trial stim 16" in failed[0]["error"]
+    pd.testing.assert_frame_equal(_table(result), _table(unsplit), check_exact=True)
+    pd.testing.assert_frame_equal(_groups(result), _groups(unsplit), check_exact=True)
+
+
+@pytest.mark.parametrize("split_rows", [1200, 0])
+def test_the_cli_splits_by_split_rows_and_writes_the_unsplit_table(manifest, unsplit, tmp_path, split_rows,
+                                                                    monkeypatch):
+    from actuator_design.cli.main import main
+
+    ranges = []
+    original = split.extract_range
+    monkeypatch.setattr(split, "extract_range", lambda *a: ranges.append(a[-1]) or original(*a))
+    args = ["study", str(manifest), "-o", str(tmp_path), "--lo", str(LO_M * 1e3), "--format", "csv", "-q"]
+    assert main(args + ["--split-rows", str(split_rows)]) == 1            # the bad recording failed
+    assert (len(ranges) > 8) == (split_rows > 0)
+    written = pd.read_csv(tmp_path / "study.csv").drop(columns=["seconds [s]", "cached"])
+    expected = tmp_path / "expected.csv"
+    unsplit.to_frame().to_csv(expected, index=False)
+    pd.testing.assert_frame_equal(written, pd.read_csv(expected).drop(columns=["seconds [s]", "cached"]),
+                                  check_exact=True)
