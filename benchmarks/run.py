@@ -21,12 +21,12 @@ RESULTS = Path(__file__).resolve().parent / "results"
 FULL = {"sizes": [100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000], "repeats": 5, "naive_max": 100_000,
         "alt_max": 1_000_000, "small_fits": 1000, "rows": 10_000_000, "cli_repeats": 3,
         "score_sets": 1_000_000, "design_evals": 100_000,
-        "study_files": 200, "study_per_file": 20}
+        "study_files": 200, "study_per_file": 20, "split_rows": 2_000_000, "split_range": 200_000}
 QUICK = {"sizes": [100, 1_000, 10_000], "repeats": 2, "naive_max": 1_000, "alt_max": 10_000,
          "small_fits": 20, "rows": 20_000, "cli_repeats": 1, "score_sets": 10_000, "design_evals": 2_000,
-         "study_files": 24, "study_per_file": 2}
+         "study_files": 24, "study_per_file": 2, "split_rows": 20_000, "split_range": 5_000}
 
-CASES = ("fitting", "scoring", "design", "validation", "rigs", "imports", "cli", "study")
+CASES = ("fitting", "scoring", "design", "validation", "rigs", "imports", "cli", "study", "split")
 
 
 def _fmt_seconds(s: float) -> str:
@@ -107,6 +107,10 @@ def main(argv: list[str] | None = None) -> int:
             from benchmarks import bench_study
 
             rows += bench_study.run(files=cfg["study_files"], per_file=cfg["study_per_file"])
+        elif case == "split":
+            from benchmarks import bench_study_split
+
+            rows += bench_study_split.run(rows=cfg["split_rows"], split_rows=cfg["split_range"])
     elapsed = time.perf_counter() - start
     mode = "quick" if args.quick else "full"
     text = to_markdown(rows, mode=mode, machine=machine_description(), elapsed=elapsed)
