@@ -99,25 +99,38 @@ def test_the_plan_finds_the_whole_tables_trials_and_rate(files, name):
 
 @pytest.mark.parametrize("name", ["iso.csv", "iso.parquet"])
 def test_a_range_task_holds_only_its_rows(files, name, monkeypatch):
-    """Parquet: only the row groups of the range are decoded; text (streamed, as files above the
-    whole-read size are): nothing after the range is parsed; both hold exactly the range's rows."""
+    """Each range's table is exactly its rows of the whole table. Parquet: a task of one range decodes
+    only the row groups that hold it; text (streamed, as a file above the whole-read size is): one pass
+    over the file, each range complete within a chunk after its last row."""
     from actuator_design.work.rigs import bench
 
     monkeypatch.setattr(bench, "WHOLE_READ_BYTES", 0)     # stream the text file as a large one is
     monkeypatch.setattr(split, "RANGE_CHUNK_ROWS", 300)
     entry, table = _entry(files[name]), read_bench(files[name])
     plan = split.plan_file(entry, OPTIONS, 1500)
-    for k, row_range in enumerate(plan.ranges):
-        part = split.extract_range(entry, OPTIONS, plan, k)
-        assert part.error is None and part.rows_held == row_range.stop - row_range.first
-        if name.endswith(".parquet"):
-            assert part.rows_decoded <= row_range.stop - row_range.first + 2 * ROW_GROUP
-        else:
-            assert row_range.stop <= part.rows_decoded < row_range.stop + 300
-        decoded = [0]
-        rows = split._range_table(Path(entry.file), OPTIONS, row_range, plan.rate_hz, decoded)
+    assert len(plan.ranges) >= 4
+    tables = list(split._range_tables(Path(entry.file), OPTIONS, plan, plan.ranges, [0]))
+    assert [r for r, _ in tables] == list(plan.ranges)
+    for row_range, rows in tables:
         expected = table.iloc[row_range.first:row_range.stop].reset_index(drop=True)
         pd.testing.assert_frame_equal(rows, expected, check_exact=True)
+    if name.endswith(".parquet"):
+        for k, row_range in enumerate(plan.ranges):
+            (part,) = split.extract_ranges(entry, OPTIONS, plan, k, k + 1)
+            assert part.error is None and part.rows_held == row_range.stop - row_range.first
+            assert part.rows_decoded <= part.rows_held + 2 * ROW_GROUP < len(table)
+        return
+    parts = split.extract_ranges(entry, OPTIONS, plan, 0, len(plan.ranges))
+    for part, row_range in zip(parts, plan.ranges, strict=True):
+        assert part.error is None and part.rows_held == row_range.stop - row_range.first
+        assert row_range.stop <= part.rows_decoded < row_range.stop + 300
+    assert parts[-1].rows_decoded == len(table)
+
+
+def test_dask_tasks_are_single_ranges_of_parquet_and_runs_of_ranges_of_text(files):
+    for name, expected in [("iso.parquet", [(k, k + 1) for k in range(5)]), ("iso.csv", [(0, 3), (3, 5)])]:
+        plan = split.plan_file(_entry(files[name]), OPTIONS, 1500)
+        assert len(plan.ranges) == 5 and plan.tasks(2) == expected
 
 
 def _bad_files(root: Path) -> dict:
@@ -232,12 +245,12 @@ def test_the_cli_splits_by_split_rows_and_writes_the_unsplit_table(manifest, uns
                                                                     monkeypatch):
     from actuator_design.cli.main import main
 
-    ranges = []
-    original = split.extract_range
-    monkeypatch.setattr(split, "extract_range", lambda *a: ranges.append(a[-1]) or original(*a))
+    calls = []
+    original = split.extract_ranges
+    monkeypatch.setattr(split, "extract_ranges", lambda *a: calls.append(a[-1]) or original(*a))
     args = ["study", str(manifest), "-o", str(tmp_path), "--lo", str(LO_M * 1e3), "--format", "csv", "-q"]
     assert main(args + ["--split-rows", str(split_rows)]) == 1            # the bad recording failed
-    assert (len(ranges) > 8) == (split_rows > 0)
+    assert sum(stop for stop in calls) > 8 if split_rows else not calls     # ranges of the split files
     written = pd.read_csv(tmp_path / "study.csv").drop(columns=["seconds [s]", "cached"])
     expected = tmp_path / "expected.csv"
     unsplit.to_frame().to_csv(expected, index=False)

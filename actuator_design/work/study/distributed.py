@@ -99,9 +99,9 @@ def map_batches(entries, options, *, workers: int | None = None, scheduler: str 
 def _split_tasks(client, queue, tasks: dict, options, options_future):
     """Records from the finished futures of ``queue`` (``tasks``: each future's role by key): a batch's
     records; a plan's range tasks submitted (or its failed record); a file's record once its last
-    range is done."""
+    range task is done."""
     from actuator_design.work.study.records import extract_batch
-    from actuator_design.work.study.split import extract_range, reduce_record
+    from actuator_design.work.study.split import extract_ranges, reduce_record
 
     for future in queue:
         role = tasks.pop(future.key)
@@ -115,18 +115,19 @@ def _split_tasks(client, queue, tasks: dict, options, options_future):
             tasks[whole.key] = ("batch",)
             queue.add(whole)
         elif role[0] == "plan":
-            state = {"plan": result, "parts": [None] * len(result.ranges), "left": len(result.ranges)}
+            tasks_of_plan = result.tasks(worker_count(client))
+            state = {"plan": result, "parts": [None] * len(tasks_of_plan), "left": len(tasks_of_plan)}
             plan_future = client.scatter(result)
-            for k in range(len(result.ranges)):
-                part = client.submit(extract_range, role[1], options_future, plan_future, k, pure=False)
-                tasks[part.key] = ("range", role[1], state, k)
+            for k, (start, stop) in enumerate(tasks_of_plan):
+                part = client.submit(extract_ranges, role[1], options_future, plan_future, start, stop, pure=False)
+                tasks[part.key] = ("ranges", role[1], state, k)
                 queue.add(part)
         else:
             _, entry, state, k = role
             state["parts"][k] = result
             state["left"] -= 1
             if not state["left"]:
-                yield reduce_record(entry, options, state["plan"], state["parts"])
+                yield reduce_record(entry, options, state["plan"], [p for parts in state["parts"] for p in parts])
 
 
 @contextlib.contextmanager

@@ -10,9 +10,10 @@ file's size in bytes as a bound on its rows) is never held whole:
    :func:`~actuator_design.work.extract.trials.find_trials` does on the whole table, the sample rate
    exactly as :func:`~actuator_design.work.extract.points.sample_rate` does, and groups consecutive
    trials into :class:`RowRange` s of about ``split_rows`` rows (a range never cuts a trial);
-2. **extract range** (:func:`extract_range`, one task per range): only the range's rows read (parquet:
-   the row groups outside it are skipped; text: the chunks before it are parsed and dropped, one chunk
-   in memory at a time) and its trials extracted by the package's own per-trial code
+2. **extract ranges** (:func:`extract_ranges`; on Dask one task per range of a parquet file, else one
+   per run of consecutive ranges): only the ranges' rows kept (parquet: the row groups outside them are
+   never decoded; text: the rows before them are parsed and dropped), one range and one chunk in memory
+   at a time, and each range's trials extracted by the package's own per-trial code
    (:func:`~actuator_design.work.extract.points.extract_trials`), giving their points and skipped
    trials: the file's partial results;
 3. **reduce** (:func:`reduce_record`): the ranges' partial results in trial order, then the cross-trial
@@ -70,6 +71,8 @@ class SplitPlan:
     ranges : tuple of RowRange
     exact : bool
         Table rows are file rows (else the file is extracted whole, :func:`split_entry`).
+    reader : str
+        The reader of the file (``"parquet"`` skips row groups: one task a range on Dask).
     error : str or None
     seconds : float
     """
@@ -80,8 +83,17 @@ class SplitPlan:
     trials: tuple = ()
     ranges: tuple = ()
     exact: bool = True
+    reader: str = ""
     error: str | None = None
     seconds: float = 0.0
+
+    def tasks(self, n_workers: int) -> list:
+        """``(start, stop)`` indices of the ranges of each Dask task: one range a task for parquet (its
+        row groups are skipped), else as many contiguous runs of ranges as workers (a text file is
+        parsed from its start by every task, so fewer tasks parse less)."""
+        n = len(self.ranges)
+        size = 1 if self.reader == "parquet" else max(1, -(-n // max(1, n_workers)))
+        return [(k, min(k + size, n)) for k in range(0, n, size)]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -161,7 +173,7 @@ def _counted(item, seen: dict):
 
 def _detection_table(path: Path, options):
     """One streaming pass: the detection columns of the whole file with the metadata in ``attrs``, its
-    tidy columns, and whether its table rows are its file rows."""
+    tidy columns, whether its table rows are its file rows, and its reader."""
     import numpy as np
     import pandas as pd
 
@@ -176,9 +188,10 @@ def _detection_table(path: Path, options):
     for data, _ in _stream_arrays([_counted(item, seen)], DEFAULT_CHUNKSIZE):
         for c in kept:
             parts[c].append(data[c])
-    table = pd.DataFrame({c: np.concatenate(v) for c, v in parts.items()}, copy=False)
+    joined = {c: np.concatenate(parts.pop(c)) for c in kept}       # one column's chunks copied at a time
+    table = pd.DataFrame(joined, copy=False)
     table.attrs = {ATTRS_KEY: metadata}
-    return table, columns, not seen["gaps"] and seen["rows"] == len(table)
+    return table, columns, not seen["gaps"] and seen["rows"] == len(table), item.source.format
 
 
 def row_ranges(trials, split_rows: int) -> tuple:
@@ -222,12 +235,13 @@ def plan_file(entry, options, split_rows: int, sha256: str | None = None) -> Spl
     plan = None
     with recorded_failure(record, path):
         record["sha256"] = sha256 or file_sha256(path)
-        table, columns, exact = _detection_table(path, options)
+        table, columns, exact, reader = _detection_table(path, options)
         arguments = extract_arguments(path, options)
         check_request(columns, arguments["protocol"], arguments["source"])
         trials = find_trials(table, source=arguments["source"])
         rate = sample_rate(table.attrs["actuator_design"], table["time"].to_numpy(dtype=float), arguments["source"])
-        plan = SplitPlan(record["sha256"], len(table), rate, tuple(trials), row_ranges(trials, split_rows), exact)
+        plan = SplitPlan(record["sha256"], len(table), rate, tuple(trials), row_ranges(trials, split_rows), exact,
+                         reader)
     if plan is None:
         plan = SplitPlan(record["sha256"], error=record["error"])
     return dataclasses.replace(plan, seconds=time.perf_counter() - start)
@@ -295,8 +309,10 @@ def _ranged(item, path: Path, first: int, stop: int, decoded: list):
     return dataclasses.replace(item, source=source, rows=None)
 
 
-def _range_table(path: Path, options, row_range: RowRange, rate_hz: float, decoded: list):
-    """The table of the range's rows, its metadata carrying the whole file's sample rate."""
+def _range_tables(path: Path, options, plan: SplitPlan, ranges, decoded: list):
+    """``(row_range, table)`` of each of the consecutive ``ranges``, the file streamed once from the first
+    one's first row: at most one range's rows and one chunk are held. Each table's metadata carries the
+    whole file's sample rate."""
     import numpy as np
     import pandas as pd
 
@@ -305,50 +321,77 @@ def _range_table(path: Path, options, row_range: RowRange, rate_hz: float, decod
 
     item, metadata = _prepared(path, options)
     columns = output_columns([item])
-    ranged = _ranged(item, path, row_range.first, row_range.stop, decoded)
-    chunk_rows = max(1, min(RANGE_CHUNK_ROWS, row_range.stop - row_range.first))
-    chunks = [data for data, _ in _stream_arrays([ranged], chunk_rows)]
-    table = pd.DataFrame({c: np.concatenate([d[c] for d in chunks]) for c in columns}, copy=False)
-    table.attrs = {ATTRS_KEY: dict(metadata, sample_rate_hz=rate_hz)}
-    return table
+    ranged = _ranged(item, path, ranges[0].first, ranges[-1].stop, decoded)
+    chunk_rows = max(1, min(RANGE_CHUNK_ROWS, max(r.stop - r.first for r in ranges)))
+    waiting, held, at = list(ranges), [], ranges[0].first      # held: chunks of rows from row ``at``
+    for data, _ in _stream_arrays([ranged], chunk_rows):
+        held.append(data)
+        end = at + sum(len(d[columns[0]]) for d in held)
+        if end < waiting[0].stop:
+            continue
+        rows = {c: np.concatenate([d[c] for d in held]) for c in columns}
+        while waiting and waiting[0].stop <= end:
+            row_range = waiting.pop(0)
+            table = pd.DataFrame({c: rows[c][row_range.first - at:row_range.stop - at].copy() for c in columns},
+                                 copy=False)
+            table.attrs = {ATTRS_KEY: dict(metadata, sample_rate_hz=plan.rate_hz)}
+            yield row_range, table
+        held = [{c: v[row_range.stop - at:] for c, v in rows.items()}]
+        at = row_range.stop
+        if not waiting:
+            return
 
 
-def extract_range(entry, options, plan: SplitPlan, index: int) -> RangePart:
-    """The partial result of the plan's range ``index`` (module doc, step 2); a failure is its ``error``.
+def _range_part(row_range: RowRange, table, arguments: dict, decoded: int) -> RangePart:
+    """The points of the trials of ``row_range`` from ``table`` (its rows), by the package's per-trial code."""
+    from actuator_design.work.extract.points import extract_trials, protocol_fallback
+
+    shift = row_range.first
+    trials = [dataclasses.replace(t, start=t.start - shift, stop=t.stop - shift,
+                                  active_start=t.active_start - shift, active_stop=t.active_stop - shift)
+              for t in row_range.trials]
+    fallback = protocol_fallback(table.attrs["actuator_design"], arguments["profile_protocol"])
+    iso, others, skipped = extract_trials(table, trials, [], arguments["protocol"], fallback,
+                                          arguments["settings"], arguments["source"])
+    return RangePart(row_range.first, row_range.stop, len(table), decoded, tuple(iso), tuple(others),
+                     tuple(skipped))
+
+
+def extract_ranges(entry, options, plan: SplitPlan, start: int, stop: int) -> list:
+    """The partial results of the plan's ranges ``start`` to ``stop - 1`` (module doc, step 2), read in
+    one pass, one range at a time; a failure is the ``error`` of the last part (the ranges after it are
+    left out: the reduce words the first error in trial order).
 
     Parameters
     ----------
     entry : StudyEntry
     options : PipelineOptions
     plan : SplitPlan
-    index : int
+    start, stop : int
+        Indices into ``plan.ranges``.
 
     Returns
     -------
-    RangePart
+    list of RangePart
+        Each part's ``rows_decoded`` counts the rows decoded until its range was complete.
     """
     from actuator_design.work.bench_fit import extract_arguments
-    from actuator_design.work.extract.points import extract_trials, protocol_fallback
 
-    start = time.perf_counter()
     path = Path(entry.file)
-    row_range = plan.ranges[index]
-    record, decoded, part = new_record(entry), [0], None
+    ranges = plan.ranges[start:stop]
+    record, decoded, parts = new_record(entry), [0], []
+    clock = time.perf_counter()
     with recorded_failure(record, path):
-        table = _range_table(path, options, row_range, plan.rate_hz, decoded)
         arguments = extract_arguments(path, options)
-        shift = row_range.first
-        trials = [dataclasses.replace(t, start=t.start - shift, stop=t.stop - shift,
-                                      active_start=t.active_start - shift, active_stop=t.active_stop - shift)
-                  for t in row_range.trials]
-        fallback = protocol_fallback(table.attrs["actuator_design"], arguments["profile_protocol"])
-        iso, others, skipped = extract_trials(table, trials, [], arguments["protocol"], fallback,
-                                              arguments["settings"], arguments["source"])
-        part = RangePart(row_range.first, row_range.stop, len(table), decoded[0], tuple(iso), tuple(others),
-                         tuple(skipped))
-    if part is None:
-        part = RangePart(row_range.first, row_range.stop, rows_decoded=decoded[0], error=record["error"])
-    return dataclasses.replace(part, seconds=time.perf_counter() - start)
+        for row_range, table in _range_tables(path, options, plan, ranges, decoded):
+            part = _range_part(row_range, table, arguments, decoded[0])
+            parts.append(dataclasses.replace(part, seconds=time.perf_counter() - clock))
+            clock = time.perf_counter()
+    if record["status"] == "failed":
+        row_range = ranges[len(parts)]
+        parts.append(RangePart(row_range.first, row_range.stop, rows_decoded=decoded[0], error=record["error"],
+                               seconds=time.perf_counter() - clock))
+    return parts
 
 
 def reduce_record(entry, options, plan: SplitPlan, parts) -> dict:
@@ -383,7 +426,7 @@ def split_entry(entry, options, split_rows: int, sha256: str | None = None) -> d
     plan = plan_file(entry, options, split_rows, sha256)
     if plan.error is None and not plan.exact:
         return extract_entry(entry, options, plan.sha256)
-    parts = [] if plan.error else [extract_range(entry, options, plan, k) for k in range(len(plan.ranges))]
+    parts = [] if plan.error else extract_ranges(entry, options, plan, 0, len(plan.ranges))
     return reduce_record(entry, options, plan, parts)
 
 
@@ -398,4 +441,4 @@ def study_record(entry, options, split_rows: int | None, sha256: str | None = No
 
 
 __all__ = ["PLAN_COLUMNS", "RANGE_CHUNK_ROWS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
-           "extract_range", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits", "study_record"]
+           "extract_ranges", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits", "study_record"]
