@@ -335,10 +335,8 @@ def study(sources, *, pattern: str | None = None, cache=None, workers: int | Non
 
     items = list(sources) if isinstance(sources, (list, tuple)) else [sources]
     entries = [entry for item in items for entry in find_entries(item, pattern)]
-    from actuator_design.work.study.split import SPLIT_ROWS
-
     return run_study(entries, _options(**options), cache_dir=cache, progress=progress, workers=workers,
-                     scheduler=scheduler, split_rows=SPLIT_ROWS if split_rows is None else split_rows)
+                     scheduler=scheduler, split_rows=split_rows)
 
 
 __all__ = ["assess", "check", "envelope", "extract", "fit", "fit_force_length", "fit_force_velocity",

@@ -53,10 +53,23 @@ def _jittered(csv: Path, rng) -> Path:
     return path
 
 
+def _variants(csv: Path, rng) -> dict:
+    """The isometric recording with an analog stim line (a 4.9 V level with 10 mV noise), and as a rig
+    that logs only while it stimulates, numbering its trials (ids from 120 up, past one byte)."""
+    frame = pd.read_csv(csv)
+    analog = frame.assign(stim=frame["stim"] * 4.9 + rng.normal(0, 0.01, len(frame)))
+    counted = frame.assign(trial=120 + np.arange(len(frame)) // 550)[frame["stim"] > 0].drop(columns="stim")
+    out = {"analog.csv": csv.with_name("analog.csv"), "trials.csv": csv.with_name("trials.csv")}
+    analog.to_csv(out["analog.csv"], index=False)
+    counted.to_csv(out["trials.csv"], index=False)
+    return out
+
+
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     found = _recordings(tmp_path_factory.mktemp("split"), 7, "pam-a", 600)
-    return dict(found, **{"jitter.csv": _jittered(found["rel.csv"], np.random.default_rng(8))})
+    rng = np.random.default_rng(8)
+    return dict(found, **{"jitter.csv": _jittered(found["rel.csv"], rng)}, **_variants(found["iso.csv"], rng))
 
 
 def _entry(path) -> StudyEntry:
@@ -68,7 +81,8 @@ def _same(a: dict, b: dict) -> None:
     assert {k: v for k, v in a.items() if k != "seconds"} == {k: v for k, v in b.items() if k != "seconds"}
 
 
-@pytest.mark.parametrize("name", ["iso.csv", "rel.csv", "iso.parquet", "rel.parquet", "jitter.csv"])
+@pytest.mark.parametrize("name", ["iso.csv", "rel.csv", "iso.parquet", "rel.parquet", "jitter.csv", "analog.csv",
+                                  "trials.csv"])
 @pytest.mark.parametrize("split_rows", [1, 1200, 2000])
 def test_the_split_record_is_the_whole_file_record(files, name, split_rows):
     entry = _entry(files[name])
@@ -83,18 +97,28 @@ def test_the_split_record_is_the_whole_file_record(files, name, split_rows):
     _same(split.split_entry(entry, OPTIONS, split_rows), whole)
 
 
-@pytest.mark.parametrize("name", ["rel.parquet", "jitter.csv"])
+@pytest.mark.parametrize("name", ["rel.parquet", "jitter.csv", "analog.csv", "trials.csv"])
 def test_the_plan_finds_the_whole_tables_trials_and_rate(files, name):
     table = read_bench(files[name])
     plan = split.plan_file(_entry(files[name]), OPTIONS, 2000)
     assert plan.trials == tuple(find_trials(table, source=str(files[name])))
-    time = table["time"].to_numpy()
-    if name == "jitter.csv":                           # no declared rate: the whole file's median step
-        assert table.attrs["actuator_design"]["sample_rate_hz"] is None
-        assert plan.rate_hz == 1.0 / np.median(np.diff(time)) != 1.0 / np.median(np.diff(time[:3000]))
-    else:
-        assert plan.rate_hz == table.attrs["actuator_design"]["sample_rate_hz"] == 1000.0
+    time, declared = table["time"].to_numpy(), table.attrs["actuator_design"]["sample_rate_hz"]
+    if name in ("jitter.csv", "trials.csv"):             # no declared rate: the whole file's median step
+        assert declared is None and plan.rate_hz == 1.0 / np.median(np.diff(time))
+    if name == "jitter.csv":
+        assert plan.rate_hz != 1.0 / np.median(np.diff(time[:3000]))      # not a part's
+    if declared is not None:
+        assert plan.rate_hz == declared == 1000.0
     assert plan.rows == len(table)
+
+
+def test_detection_columns_are_narrowed_without_loss():
+    levels, analog = np.array([0.0, 1.0, 1.0, 0.0]), np.array([0.0, 4.9, 4.91, 0.0])
+    assert split.narrowed(levels, split.NARROW["stim"]).dtype == np.int8
+    assert split.narrowed(np.array([0.0, 0.5, 5.0]), split.NARROW["stim"]).dtype == np.float32
+    assert split.narrowed(analog, split.NARROW["stim"]) is analog
+    assert split.narrowed(np.array([1, 300, 70_000]), split.NARROW["trial"]).dtype == np.int32
+    assert split.narrowed(np.array([1, 2**40]), split.NARROW["trial"]).dtype == np.int64
 
 
 @pytest.mark.parametrize("name", ["iso.csv", "iso.parquet"])

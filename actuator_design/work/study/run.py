@@ -88,7 +88,7 @@ def _group(actuator, condition, records, options, envelope) -> GroupResult:
 
 def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None, progress=None,
               workers: int | None = None, scheduler: str | None = None,
-              split_rows: int | None = SPLIT_ROWS) -> StudyResult:
+              split_rows: int | None = None) -> StudyResult:
     """Run a study over ``entries`` (stages in the module doc).
 
     Parameters
@@ -107,8 +107,8 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
         Run them on the Dask cluster at this address.
     split_rows : int, optional
         A recording of more rows is split into ranges of about this many rows, extracted one by one
-        (or as tasks on Dask) and reduced into the record of the whole file (:mod:`.split`); 0 or None
-        keeps every file whole.
+        (or as tasks on Dask) and reduced into the record of the whole file (:mod:`.split`; default
+        :data:`~.split.SPLIT_ROWS`); 0 keeps every file whole.
 
     Returns
     -------
@@ -120,6 +120,7 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
         Two entries name the same file (before any work).
     """
     options = options or PipelineOptions()
+    split_rows = SPLIT_ROWS if split_rows is None else split_rows
     entries = list(entries)
     check_distinct(entries)
     records = _records(entries, options, RecordCache(cache_dir, options_key(options)), progress, workers, scheduler,

@@ -42,8 +42,10 @@ from actuator_design.work.study.records import fail, fill, new_record, recorded_
 SPLIT_ROWS = 4_000_000
 #: Rows per chunk of a range task's read (never more than the range itself).
 RANGE_CHUNK_ROWS = 1_000_000
-#: The columns trial detection reads.
+#: The columns trial detection reads (time first).
 PLAN_COLUMNS = ("time", "trial", "stim")
+#: The dtypes a detection column is held in when its values fit exactly (:func:`narrowed`).
+NARROW = {"stim": ("int8", "float32"), "trial": ("int8", "int16", "int32")}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -140,7 +142,7 @@ def splits(entry, options, split_rows: int | None) -> bool:
 
             return pq.ParquetFile(path).metadata.num_rows > split_rows
         return path.stat().st_size > split_rows
-    except Exception:  # noqa: BLE001 - any unreadable file: the whole-file stage reports it
+    except (OSError, ValueError):      # unreadable (pyarrow's ArrowInvalid is a ValueError): said whole
         return False
 
 
@@ -171,9 +173,29 @@ def _counted(item, seen: dict):
     return dataclasses.replace(item, source=dataclasses.replace(item.source, read_chunks=read))
 
 
+def narrowed(values, dtypes):
+    """``values`` in the first of ``dtypes`` that holds every one of them exactly, else unchanged.
+
+    A stim channel of 0/1 (or 0/5 V) levels is held in one byte a row, trial ids in the fewest bytes
+    their range needs: lossless, so trial detection sees the same values.
+    """
+    import numpy as np
+
+    with np.errstate(invalid="ignore", over="ignore"):
+        for dtype in dtypes:
+            cast = values.astype(dtype)
+            if np.array_equal(cast, values):
+                return cast
+    return values
+
+
 def _detection_table(path: Path, options):
     """One streaming pass: the detection columns of the whole file with the metadata in ``attrs``, its
-    tidy columns, whether its table rows are its file rows, and its reader."""
+    tidy columns, whether its table rows are its file rows, and its reader.
+
+    Time is kept in float64 (8 bytes a row; written into one array when the parquet footer gives the
+    rows, else joined at the end), stim and trial narrowed losslessly (:func:`narrowed`).
+    """
     import numpy as np
     import pandas as pd
 
@@ -184,11 +206,18 @@ def _detection_table(path: Path, options):
     seen: dict = {}
     columns = output_columns([item])
     kept = [c for c in PLAN_COLUMNS if c in columns]
-    parts = {c: [] for c in kept}
-    for data, _ in _stream_arrays([_counted(item, seen)], DEFAULT_CHUNKSIZE):
+    known = item.source.header.get("num_rows") if item.source.format == "parquet" else None
+    time = np.empty(known) if known and "time" in kept else None
+    parts, rows = {c: [] for c in kept}, 0
+    for data, start in _stream_arrays([_counted(item, seen)], DEFAULT_CHUNKSIZE):
+        rows = start + len(data[columns[0]])
         for c in kept:
-            parts[c].append(data[c])
-    joined = {c: np.concatenate(parts.pop(c)) for c in kept}       # one column's chunks copied at a time
+            if time is not None and c == "time":
+                time[start:rows] = data[c]
+            else:
+                parts[c].append(narrowed(data[c], NARROW[c]) if c in NARROW else data[c])
+    joined = {"time": time[:rows]} if time is not None else {}
+    joined.update((c, np.concatenate(parts.pop(c))) for c in kept if c not in joined)
     table = pd.DataFrame(joined, copy=False)
     table.attrs = {ATTRS_KEY: metadata}
     return table, columns, not seen["gaps"] and seen["rows"] == len(table), item.source.format
@@ -286,9 +315,9 @@ def _ranged(item, path: Path, first: int, stop: int, decoded: list):
     :data:`RANGE_CHUNK_ROWS` rows."""
     from actuator_design.work.rigs.source import RawChunk
 
-    if item.rows is not None:
-        whole = item.rows
-        read_chunks = lambda names, chunksize: iter([whole])  # noqa: E731 - the rows read when opened
+    if item.rows is not None:                   # a small text file, read whole when it was opened
+        def read_chunks(names, chunksize):
+            return iter([item.rows])
     elif item.source.format == "parquet":
         read_chunks = _parquet_reader(path, item.source, first, stop, decoded)
     else:
@@ -440,5 +469,5 @@ def study_record(entry, options, split_rows: int | None, sha256: str | None = No
     return extract_entry(entry, options, sha256)
 
 
-__all__ = ["PLAN_COLUMNS", "RANGE_CHUNK_ROWS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
-           "extract_ranges", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits", "study_record"]
+__all__ = ["NARROW", "PLAN_COLUMNS", "RANGE_CHUNK_ROWS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
+           "extract_ranges", "narrowed", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits", "study_record"]
