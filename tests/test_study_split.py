@@ -129,7 +129,7 @@ def test_a_range_task_holds_only_its_rows(files, name, monkeypatch):
     from actuator_design.work.rigs import bench
 
     monkeypatch.setattr(bench, "WHOLE_READ_BYTES", 0)     # stream the text file as a large one is
-    monkeypatch.setattr(split, "RANGE_CHUNK_ROWS", 300)
+    monkeypatch.setattr(split, "CHUNK_ROWS", 300)
     entry, table = _entry(files[name]), read_bench(files[name])
     plan = split.plan_file(entry, OPTIONS, 1500)
     assert len(plan.ranges) >= 4

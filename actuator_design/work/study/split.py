@@ -40,8 +40,10 @@ from actuator_design.work.study.records import fail, fill, new_record, recorded_
 #: whole-file extraction peaks at about 150 bytes a row (README, "Batch studies"), so a range of 4e6 rows
 #: needs about 0.6 GB, and the plan keeps 16 bytes a row of the whole file (time and stim or trial).
 SPLIT_ROWS = 4_000_000
-#: Rows per chunk of a range task's read (never more than the range itself).
-RANGE_CHUNK_ROWS = 1_000_000
+#: Rows per chunk of the plan's and the range tasks' reads (a range's never more than the range): the
+#: reader's buffers for a chunk of this size (about 130 MB at 1e6 rows of four columns, with pyarrow's
+#: read-ahead) are the part of a worker's memory that does not grow with the file.
+CHUNK_ROWS = 250_000
 #: The columns trial detection reads (time first).
 PLAN_COLUMNS = ("time", "trial", "stim")
 #: The dtypes a detection column is held in when its values fit exactly (:func:`narrowed`).
@@ -189,17 +191,18 @@ def narrowed(values, dtypes):
     return values
 
 
-def _detection_table(path: Path, options):
+def _detection_table(path: Path, options, chunk_rows: int):
     """One streaming pass: the detection columns of the whole file with the metadata in ``attrs``, its
     tidy columns, whether its table rows are its file rows, and its reader.
 
     Time is kept in float64 (8 bytes a row; written into one array when the parquet footer gives the
-    rows, else joined at the end), stim and trial narrowed losslessly (:func:`narrowed`).
+    rows, else joined at the end), stim and trial narrowed losslessly (:func:`narrowed`). The file is
+    read in chunks of ``chunk_rows`` rows.
     """
     import numpy as np
     import pandas as pd
 
-    from actuator_design.work.rigs.bench import DEFAULT_CHUNKSIZE, _stream_arrays, output_columns
+    from actuator_design.work.rigs.bench import _stream_arrays, output_columns
     from actuator_design.work.rigs.tidy import ATTRS_KEY
 
     item, metadata = _prepared(path, options)
@@ -209,7 +212,7 @@ def _detection_table(path: Path, options):
     known = item.source.header.get("num_rows") if item.source.format == "parquet" else None
     time = np.empty(known) if known and "time" in kept else None
     parts, rows = {c: [] for c in kept}, 0
-    for data, start in _stream_arrays([_counted(item, seen)], DEFAULT_CHUNKSIZE):
+    for data, start in _stream_arrays([_counted(item, seen)], chunk_rows):
         rows = start + len(data[columns[0]])
         for c in kept:
             if time is not None and c == "time":
@@ -221,6 +224,19 @@ def _detection_table(path: Path, options):
     table = pd.DataFrame(joined, copy=False)
     table.attrs = {ATTRS_KEY: metadata}
     return table, columns, not seen["gaps"] and seen["rows"] == len(table), item.source.format
+
+
+def _validated_detection_table(path: Path, options):
+    """:func:`_detection_table` in chunks of :data:`CHUNK_ROWS`; when the file has a bad value, the
+    error of a read in the whole-file chunks (the first bad value of a chunk is looked for column by
+    column, so the chunking decides which of two bad values is named)."""
+    from actuator_design.errors import ActuatorDesignError
+    from actuator_design.work.rigs.bench import DEFAULT_CHUNKSIZE
+
+    try:
+        return _detection_table(path, options, CHUNK_ROWS)
+    except ActuatorDesignError:
+        return _detection_table(path, options, DEFAULT_CHUNKSIZE)
 
 
 def row_ranges(trials, split_rows: int) -> tuple:
@@ -264,7 +280,7 @@ def plan_file(entry, options, split_rows: int, sha256: str | None = None) -> Spl
     plan = None
     with recorded_failure(record, path):
         record["sha256"] = sha256 or file_sha256(path)
-        table, columns, exact, reader = _detection_table(path, options)
+        table, columns, exact, reader = _validated_detection_table(path, options)
         arguments = extract_arguments(path, options)
         check_request(columns, arguments["protocol"], arguments["source"])
         trials = find_trials(table, source=arguments["source"])
@@ -311,8 +327,7 @@ def _parquet_reader(path: Path, source, first: int, stop: int, decoded: list):
 
 
 def _ranged(item, path: Path, first: int, stop: int, decoded: list):
-    """``item`` whose reader gives only file rows ``[first, stop)``, in chunks of at most
-    :data:`RANGE_CHUNK_ROWS` rows."""
+    """``item`` whose reader gives only file rows ``[first, stop)``."""
     from actuator_design.work.rigs.source import RawChunk
 
     if item.rows is not None:                   # a small text file, read whole when it was opened
@@ -351,7 +366,7 @@ def _range_tables(path: Path, options, plan: SplitPlan, ranges, decoded: list):
     item, metadata = _prepared(path, options)
     columns = output_columns([item])
     ranged = _ranged(item, path, ranges[0].first, ranges[-1].stop, decoded)
-    chunk_rows = max(1, min(RANGE_CHUNK_ROWS, max(r.stop - r.first for r in ranges)))
+    chunk_rows = max(1, min(CHUNK_ROWS, max(r.stop - r.first for r in ranges)))
     waiting, held, at = list(ranges), [], ranges[0].first      # held: chunks of rows from row ``at``
     for data, _ in _stream_arrays([ranged], chunk_rows):
         held.append(data)
@@ -469,5 +484,5 @@ def study_record(entry, options, split_rows: int | None, sha256: str | None = No
     return extract_entry(entry, options, sha256)
 
 
-__all__ = ["NARROW", "PLAN_COLUMNS", "RANGE_CHUNK_ROWS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
+__all__ = ["NARROW", "CHUNK_ROWS", "PLAN_COLUMNS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
            "extract_ranges", "narrowed", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits", "study_record"]
