@@ -193,6 +193,27 @@ def test_a_bad_file_fails_with_the_whole_files_one_line_error(bad, kind):
     _same(record, whole)
 
 
+def test_two_bad_cells_are_named_as_the_whole_files_chunks_name_them(files, tmp_path, monkeypatch):
+    """A bad force cell at line 52 and a bad length at line 202: read in the whole file's chunks the
+    length (checked first in a chunk) is named; in 100-row chunks it would be the force."""
+    from actuator_design.errors import ValidationError
+
+    lines = files["iso.csv"].read_text(encoding="utf-8").splitlines()
+    time_, length, force, stim = lines[51].split(",")
+    lines[51] = ",".join([time_, length, "n/a", stim])
+    time_, length, force, stim = lines[201].split(",")
+    lines[201] = ",".join([time_, "inf", force, stim])
+    path = tmp_path / "two_bad.csv"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    monkeypatch.setattr(split, "CHUNK_ROWS", 100)
+    entry = _entry(path)
+    whole = extract_entry(entry, OPTIONS)
+    with pytest.raises(ValidationError) as small:
+        split._detection_table(path, OPTIONS, 100)
+    assert "length" in whole["error"] and small.value.one_line() != whole["error"]
+    _same(split.split_entry(entry, OPTIONS, 10), whole)
+
+
 def test_a_file_whose_reader_drops_rows_is_extracted_whole(files, tmp_path):
     """A blank row (every cell empty) is dropped by the importer: table rows are no longer file rows."""
     lines = files["iso.csv"].read_text(encoding="utf-8").splitlines()
