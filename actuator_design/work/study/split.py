@@ -36,10 +36,11 @@ from pathlib import Path
 from actuator_design.errors import InputFileError
 from actuator_design.work.study.records import fail, fill, new_record, recorded_failure
 
-#: Default ``split_rows`` (the CLI's ``--split-rows``): a recording of more rows is split into ranges of about this many rows. A
-#: whole-file extraction peaks at about 150 bytes a row (README, "Batch studies"), so a range of 4e6 rows
-#: needs about 0.6 GB, and the plan keeps 16 bytes a row of the whole file (time and stim or trial).
-SPLIT_ROWS = 4_000_000
+#: Default ``split_rows`` (the CLI's ``--split-rows``). Measured (README, "Batch studies"): a whole-file
+#: extraction needs about 79 bytes a row, a split one about 27 bytes a row of the file (the plan) plus
+#: one range's 79 bytes a row, so a worker needs at most about 160 MB above its start-up for a file
+#: held whole, and 27 bytes a row more for a larger one.
+SPLIT_ROWS = 2_000_000
 #: Rows per chunk of the plan's and the range tasks' reads (a range's never more than the range): the
 #: reader's buffers for a chunk of this size (about 130 MB at 1e6 rows of four columns, with pyarrow's
 #: read-ahead) are the part of a worker's memory that does not grow with the file.
