@@ -1,4 +1,4 @@
-"""Split-and-reduce of one large recording: its trials extracted range by range, bit for bit the whole-file record.
+"""Split-and-reduce of one large recording: its trials extracted range by range, into the whole file's record.
 
 A recording of more than ``split_rows`` rows (:func:`splits`: the parquet footer's row count, or a text
 file's size in bytes as a bound on its rows) is never held whole:
@@ -42,8 +42,9 @@ from actuator_design.work.study.records import fail, fill, new_record, recorded_
 #: held whole, and 27 bytes a row more for a larger one.
 SPLIT_ROWS = 2_000_000
 #: Rows per chunk of the plan's and the range tasks' reads (a range's never more than the range): the
-#: reader's buffers for a chunk of this size (about 130 MB at 1e6 rows of four columns, with pyarrow's
-#: read-ahead) are the part of a worker's memory that does not grow with the file.
+#: reader's buffers for a chunk (measured for four parquet columns: about 170 MB for chunks of this
+#: size, 310 MB for the importer's default 1e6 rows, with pyarrow's read-ahead) are the part of a
+#: worker's memory that does not grow with the file.
 CHUNK_ROWS = 250_000
 #: The columns trial detection reads (time first).
 PLAN_COLUMNS = ("time", "trial", "stim")
@@ -53,7 +54,7 @@ NARROW = {"stim": ("int8", "float32"), "trial": ("int8", "int16", "int32")}
 
 @dataclasses.dataclass(frozen=True)
 class RowRange:
-    """Consecutive trials of a recording: table rows ``[first, stop)``, and the trials (rows of the file)."""
+    """Consecutive trials of a recording: table rows ``[first, stop)`` and the trials (rows of the file)."""
 
     first: int
     stop: int
@@ -112,7 +113,8 @@ class RangePart:
     rows_held : int
         Rows of the table the range was extracted from (``stop - first``).
     rows_decoded : int
-        Rows the reader decoded to get them (parquet: the row groups read; text: every row up to ``stop``).
+        Rows the task's reader had decoded when the range was complete (parquet: of the row groups
+        read; text: every row from the file's start).
     iso, others, skipped : tuple
     error : str or None
         The first trial's one-line error, when one failed.
@@ -150,7 +152,7 @@ def splits(entry, options, split_rows: int | None) -> bool:
 
 
 def _prepared(path: Path, options):
-    """The rig file opened and mapped by the package's importer (one :class:`PreparedFile`) and its metadata."""
+    """The rig file opened and mapped by the package's importer (a ``PreparedFile``) and its metadata."""
     from actuator_design.work.rigs.bench import prepare
 
     rig = options.rig
@@ -211,16 +213,16 @@ def _detection_table(path: Path, options, chunk_rows: int):
     columns = output_columns([item])
     kept = [c for c in PLAN_COLUMNS if c in columns]
     known = item.source.header.get("num_rows") if item.source.format == "parquet" else None
-    time = np.empty(known) if known and "time" in kept else None
+    times = np.empty(known) if known and "time" in kept else None
     parts, rows = {c: [] for c in kept}, 0
     for data, start in _stream_arrays([_counted(item, seen)], chunk_rows):
         rows = start + len(data[columns[0]])
         for c in kept:
-            if time is not None and c == "time":
-                time[start:rows] = data[c]
+            if times is not None and c == "time":
+                times[start:rows] = data[c]
             else:
                 parts[c].append(narrowed(data[c], NARROW[c]) if c in NARROW else data[c])
-    joined = {"time": time[:rows]} if time is not None else {}
+    joined = {"time": times[:rows]} if times is not None else {}
     joined.update((c, np.concatenate(parts.pop(c))) for c in kept if c not in joined)
     table = pd.DataFrame(joined, copy=False)
     table.attrs = {ATTRS_KEY: metadata}
@@ -285,7 +287,8 @@ def plan_file(entry, options, split_rows: int, sha256: str | None = None) -> Spl
         arguments = extract_arguments(path, options)
         check_request(columns, arguments["protocol"], arguments["source"])
         trials = find_trials(table, source=arguments["source"])
-        rate = sample_rate(table.attrs["actuator_design"], table["time"].to_numpy(dtype=float), arguments["source"])
+        rate = sample_rate(table.attrs["actuator_design"], table["time"].to_numpy(dtype=float),
+                           arguments["source"])
         plan = SplitPlan(record["sha256"], len(table), rate, tuple(trials), row_ranges(trials, split_rows), exact,
                          reader)
     if plan is None:
@@ -485,5 +488,6 @@ def study_record(entry, options, split_rows: int | None, sha256: str | None = No
     return extract_entry(entry, options, sha256)
 
 
-__all__ = ["NARROW", "CHUNK_ROWS", "PLAN_COLUMNS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
-           "extract_ranges", "narrowed", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits", "study_record"]
+__all__ = ["CHUNK_ROWS", "NARROW", "PLAN_COLUMNS", "RangePart", "RowRange", "SPLIT_ROWS", "SplitPlan",
+           "extract_ranges", "narrowed", "plan_file", "reduce_record", "row_ranges", "split_entry", "splits",
+           "study_record"]
