@@ -21,10 +21,12 @@ RESULTS = Path(__file__).resolve().parent / "results"
 FULL = {"sizes": [100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000], "repeats": 5, "naive_max": 100_000,
         "alt_max": 1_000_000, "small_fits": 1000, "rows": 10_000_000, "cli_repeats": 3,
         "score_sets": 1_000_000, "design_evals": 100_000,
-        "study_files": 200, "study_per_file": 20, "split_rows": 2_000_000, "split_range": 200_000}
+        "study_files": 200, "study_per_file": 20, "split_rows": 2_000_000, "split_range": 200_000,
+        "split_formats": ("parquet", "csv")}
 QUICK = {"sizes": [100, 1_000, 10_000], "repeats": 2, "naive_max": 1_000, "alt_max": 10_000,
          "small_fits": 20, "rows": 20_000, "cli_repeats": 1, "score_sets": 10_000, "design_evals": 2_000,
-         "study_files": 24, "study_per_file": 2, "split_rows": 20_000, "split_range": 5_000}
+         "study_files": 24, "study_per_file": 2, "split_rows": 20_000, "split_range": 5_000,
+         "split_formats": ("parquet",)}
 
 CASES = ("fitting", "scoring", "design", "validation", "rigs", "imports", "cli", "study", "split")
 
@@ -110,7 +112,8 @@ def main(argv: list[str] | None = None) -> int:
         elif case == "split":
             from benchmarks import bench_study_split
 
-            rows += bench_study_split.run(rows=cfg["split_rows"], split_rows=cfg["split_range"])
+            rows += bench_study_split.run(rows=cfg["split_rows"], split_rows=cfg["split_range"],
+                                          formats=cfg["split_formats"])
     elapsed = time.perf_counter() - start
     mode = "quick" if args.quick else "full"
     text = to_markdown(rows, mode=mode, machine=machine_description(), elapsed=elapsed)

@@ -301,3 +301,19 @@ def test_the_cli_splits_by_split_rows_and_writes_the_unsplit_table(manifest, uns
     unsplit.to_frame().to_csv(expected, index=False)
     pd.testing.assert_frame_equal(written, pd.read_csv(expected).drop(columns=["seconds [s]", "cached"]),
                                   check_exact=True)
+
+
+RIG_SAMPLES = Path(__file__).resolve().parents[2] / "shared" / "rig-samples" / "aurora-dmc"
+
+
+@pytest.mark.parametrize("name", ["twitch.ddf", "workloop.ddf"])
+def test_a_real_aurora_recording_split_is_its_whole_record(name):
+    """Real DMC files (trials from the protocol array; the work loop's record is a failure): one trial
+    each, so one range, read through the DDF reader's own row numbering."""
+    path = RIG_SAMPLES / name
+    if not path.exists():
+        pytest.skip("the shared Aurora DMC samples are not here")
+    entry = _entry(path)
+    plan = split.plan_file(entry, OPTIONS, 1)
+    assert plan.error is None and plan.exact and plan.trials[0].detection == "protocol array"
+    _same(split.split_entry(entry, OPTIONS, 1), extract_entry(entry, OPTIONS))
