@@ -268,12 +268,17 @@ def unsplit(manifest):
     return ad.study(manifest, lo=LO_M, split_rows=0)
 
 
-def test_a_split_study_is_the_unsplit_study_bit_for_bit(manifest, unsplit):
-    result = ad.study(manifest, lo=LO_M, split_rows=1200)
+def test_a_split_study_is_the_unsplit_study_bit_for_bit(manifest, unsplit, tmp_path):
+    """In process, and resumed from the cache its records were written to (the split records are
+    the whole files' records, so they are cached and reused as such)."""
+    result = ad.study(manifest, lo=LO_M, split_rows=1200, cache=tmp_path)
     assert len(result.groups) == 2 and all(g.fit is not None for g in result.groups)
     assert [r["status"] for r in result.records].count("failed") == 1
     pd.testing.assert_frame_equal(_table(result), _table(unsplit), check_exact=True)
     pd.testing.assert_frame_equal(_groups(result), _groups(unsplit), check_exact=True)
+    resumed = ad.study(manifest, lo=LO_M, split_rows=1200, cache=tmp_path)
+    assert all(r["cached"] for r in resumed.records)
+    pd.testing.assert_frame_equal(_table(resumed), _table(unsplit), check_exact=True)
 
 
 def test_a_split_study_on_dask_is_the_unsplit_study_bit_for_bit(manifest, unsplit):
