@@ -94,8 +94,8 @@ def test_an_interrupted_study_resumes_without_redoing_finished_files(archive, in
         ad.study(archive, lo=LO_M, cache=tmp_path, progress=interrupt)
     assert len(list(tmp_path.glob("*.json"))) == 100
     calls = []
-    original = run.extract_entry
-    monkeypatch.setattr(run, "extract_entry", lambda entry, *a: calls.append(entry.file) or original(entry, *a))
+    original = run.study_record
+    monkeypatch.setattr(run, "study_record", lambda entry, *a: calls.append(entry.file) or original(entry, *a))
     resumed = ad.study(archive, lo=LO_M, cache=tmp_path)
     assert len(calls) == 100
     assert sum(bool(r["cached"]) for r in resumed.records) == 100
@@ -356,7 +356,7 @@ def test_a_copy_of_a_recording_under_another_name_is_refused_before_any_extracti
     else:
         manifest.unlink()
     calls = []
-    monkeypatch.setattr(run, "extract_entry", lambda *a: calls.append(a))
+    monkeypatch.setattr(run, "study_record", lambda *a: calls.append(a))
     assert main(["study", str(manifest if in_manifest else root), "-o", str(tmp_path / "out")]) == 3
     err = capsys.readouterr().err
     assert "same content (SHA-256)" in err and err.count("\n") == 1 and not calls

@@ -3,11 +3,11 @@
 Stages, on the pipeline's own (:mod:`actuator_design.work.bench_fit`, :mod:`actuator_design.work.pipeline`):
 
 1. **per recording** (:mod:`.records`): load and extract, in this process or on Dask
-   (:mod:`.distributed`); a failure is recorded with its error and the study goes on; finished records
-   are reused from the resume cache (:mod:`.cache`);
+   (:mod:`.distributed`), a large recording range by range (:mod:`.split`); a failure is recorded with
+   its error and the study goes on; finished records are reused from the resume cache (:mod:`.cache`);
 2. **per group** (an actuator at a condition): the points of its recordings, in study order, pooled
-   into one fit (at the group's Lo when the manifest gives one, else the study's) from merged sufficient statistics
-   (:func:`~actuator_design.work.bench_fit.fit_point_sets`), the fit's candidate scored against the
+   into one fit (at the group's Lo when the manifest gives one, else the study's) from merged
+   sufficient statistics (:func:`~actuator_design.work.bench_fit.fit_point_sets`), the fit's candidate scored against the
    envelope (:func:`~actuator_design.work.pipeline.score`);
 3. the groups ranked by score.
 """
@@ -21,7 +21,8 @@ from actuator_design.errors import ActuatorDesignError
 from actuator_design.work.options import PipelineOptions
 from actuator_design.work.study.cache import RecordCache
 from actuator_design.work.study.manifest import check_distinct, check_distinct_content
-from actuator_design.work.study.records import extract_entry, options_key, point_from_record
+from actuator_design.work.study.records import options_key, point_from_record
+from actuator_design.work.study.split import SPLIT_ROWS, study_record
 
 
 def _digest(entry):
@@ -33,7 +34,7 @@ def _digest(entry):
         return None                                   # extract_entry words the error
 
 
-def _records(entries, options, cache: RecordCache, progress, workers, scheduler):
+def _records(entries, options, cache: RecordCache, progress, workers, scheduler, split_rows):
     """Every entry's record, in study order: cached ones reused, the rest computed (``progress`` is
     called with ``(done, total, failed, cached)`` after each)."""
     digests = [_digest(e) for e in entries]
@@ -59,12 +60,13 @@ def _records(entries, options, cache: RecordCache, progress, workers, scheduler)
         progress(state["done"], len(entries), state["failed"], cached)
     if workers is None and scheduler is None:
         for i in pending:
-            finish(i, extract_entry(entries[i], options, digests[i]))
+            finish(i, study_record(entries[i], options, split_rows, digests[i]))
     else:
         from actuator_design.work.study.distributed import map_batches
 
         where = {entries[i].file: i for i in pending}
-        for record in map_batches([entries[i] for i in pending], options, workers=workers, scheduler=scheduler):
+        for record in map_batches([entries[i] for i in pending], options, workers=workers, scheduler=scheduler,
+                                  split_rows=split_rows):
             finish(where[record["entry"]["file"]], record)
     return records
 
@@ -94,7 +96,8 @@ def _group(actuator, condition, records, options, envelope) -> GroupResult:
 
 
 def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None, progress=None,
-              workers: int | None = None, scheduler: str | None = None) -> StudyResult:
+              workers: int | None = None, scheduler: str | None = None,
+              split_rows: int | None = None) -> StudyResult:
     """Run a study over ``entries`` (stages in the module doc).
 
     Parameters
@@ -111,6 +114,10 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
         Run the per-recording stages on a Dask ``LocalCluster`` of this many processes.
     scheduler : str, optional
         Run them on the Dask cluster at this address.
+    split_rows : int, optional
+        A recording of more rows is split into ranges of about this many rows, extracted one by one
+        (or as tasks on Dask) and reduced into the record of the whole file (:mod:`.split`; default
+        :data:`~.split.SPLIT_ROWS`); 0 keeps every file whole.
 
     Returns
     -------
@@ -122,9 +129,11 @@ def run_study(entries, options: PipelineOptions | None = None, *, cache_dir=None
         Two entries name the same file, or two files have the same content (before any extraction).
     """
     options = options or PipelineOptions()
+    split_rows = SPLIT_ROWS if split_rows is None else split_rows
     entries = list(entries)
     check_distinct(entries)
-    records = _records(entries, options, RecordCache(cache_dir, options_key(options)), progress, workers, scheduler)
+    records = _records(entries, options, RecordCache(cache_dir, options_key(options)), progress, workers, scheduler,
+                       split_rows)
     members: dict = {}
     for entry, record in zip(entries, records):
         members.setdefault(entry.group, []).append((entry, record))
