@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from actuator_design.work.extract.signals import drift, median
+from actuator_design.work.extract.signals import drift, median, percentiles
 
 RATE_HZ = 1000.0
 
@@ -50,3 +50,35 @@ def test_drift_is_the_least_squares_line_change(n):
 def test_drift_of_a_single_instant_is_zero():
     assert drift(np.array([0.1, 0.1]), np.array([1.0, 2.0])) == 0.0
     assert drift(np.array([0.1]), np.array([1.0])) == 0.0
+
+
+def _tied(rng, n: int) -> np.ndarray:
+    """A servo's length [m] read through a 16-bit converter: few distinct values, many ties."""
+    return np.round((0.12 + 2e-4 * rng.standard_normal(n)) / 5e-5) * 5e-5
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 5, 21, 100, 101, 250, 251, 549, 550])
+@pytest.mark.parametrize("make", [_plateau, _tied])
+def test_percentiles_are_numpys_bit_for_bit(n, make):
+    rng = np.random.default_rng(1000 + n)
+    qs = [0, 1, 2.5, 25, 50, 75, 97.5, 99, 100] + list(rng.uniform(0, 100, 6))
+    for _ in range(25):
+        x = make(rng, n)
+        got = percentiles(x, qs)
+        want = np.percentile(x, qs)
+        assert all(g == w for g, w in zip(got, want)), (n, got, want)   # exact, not approximate
+        assert percentiles(x, [1, 99]) == tuple(np.percentile(x, [1, 99]))
+
+
+def test_percentiles_leave_their_input_alone():
+    x = _plateau(np.random.default_rng(7), 300)
+    before = x.copy()
+    percentiles(x, [1, 99])
+    assert np.array_equal(x, before)
+
+
+@pytest.mark.parametrize("where", [0, 17, -1])
+def test_percentiles_of_data_with_nan_are_nan(where):
+    x = _plateau(np.random.default_rng(5), 60)
+    x[where] = np.nan
+    assert all(np.isnan(percentiles(x, [1, 50, 99]))) and all(np.isnan(np.percentile(x, [1, 50, 99])))

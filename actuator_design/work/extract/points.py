@@ -32,7 +32,7 @@ from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, Ski
 from actuator_design.errors import UsageError, ValidationError
 from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, stimulated
 from actuator_design.work.extract.protocol import metadata_protocol
-from actuator_design.work.extract.signals import derivative, median, smooth
+from actuator_design.work.extract.signals import derivative, median, percentiles, smooth
 from actuator_design.work.extract.trials import column_view, find_trials
 
 PROTOCOL_CHOICES = ("auto",) + PROTOCOLS
@@ -95,7 +95,7 @@ def _held_or_looping(data: dict, rate_hz: float) -> tuple[str | None, str | None
     evidence, strokes)``, or ``(None, None, strokes)`` for a length that moves otherwise (the
     strokes of :func:`.motion.strokes`)."""
     length = smooth(data["length"], rate_hz)
-    low, high = np.percentile(length, [1, 99])
+    low, high = percentiles(length, (1, 99))
     span = float(high - low)
     middle = abs(median(length))
     if span <= isometric.ISOMETRIC_LENGTH_FRACTION * middle:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from actuator_design.work.extract.savgol import savgol
@@ -26,6 +28,48 @@ def median(values) -> float:
         part = np.partition(a, (k - 1, k, n - 1))
         middle = (part[k - 1] + part[k]) / 2
     return float("nan") if np.isnan(part[-1]) else float(middle)
+
+
+def percentiles(values, q) -> tuple[float, ...]:
+    """Percentiles ``q`` [%] of a 1-D array, as :func:`numpy.percentile` gives them with its default
+    ``"linear"`` method (NaN when any value is NaN), from one partition.
+
+    The virtual index of ``q`` is ``(n - 1) q / 100``; the result interpolates between the order
+    statistics below and above it with numpy's own two-sided rule (from the lower one when the
+    fraction is below 0.5, from the upper one otherwise), so the values are numpy's bit for bit,
+    without its general-axis machinery (tens of microseconds a call on a trial's samples).
+
+    Parameters
+    ----------
+    values : array_like
+        1-D data [any unit].
+    q : sequence of float
+        Percentiles in ``[0, 100]``.
+
+    Returns
+    -------
+    tuple of float
+        One value per percentile [unit of ``values``].
+    """
+    a = np.asarray(values, dtype=float)
+    n = a.size
+    if n == 0:
+        return tuple(float(v) for v in np.percentile(a, q))    # NaN, with numpy's warning
+    last = n - 1
+    spots = []
+    for p in q:
+        at = last * (p / 100)
+        below = math.floor(at)
+        spots.append((last, last, 1.0) if at >= last else (below, below + 1, at - below))
+    part = np.partition(a, sorted({k for s in spots for k in s[:2]} | {last}))
+    if np.isnan(part[last]):
+        return (float("nan"),) * len(spots)
+    out = []
+    for i, j, gamma in spots:
+        lo, hi = float(part[i]), float(part[j])
+        step = hi - lo
+        out.append(hi - step * (1 - gamma) if gamma >= 0.5 else lo + step * gamma)
+    return tuple(out)
 
 
 def noise_level(values: np.ndarray) -> float:
