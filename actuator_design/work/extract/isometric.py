@@ -91,13 +91,14 @@ def _window_warnings(t, force, i0, i1) -> tuple[dict, list[str]]:
     return {"tolerance_n": tol, "sensor_noise_n": sigma}, warnings
 
 
-def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
-                      min_window_s: float = MIN_WINDOW_S, baseline_n: float | None = None) -> BenchPoint:
+def extract_isometric(data, trial, rate_hz: float, *, source: str, activation_unit=None,
+                      min_window_s: float = MIN_WINDOW_S, baseline_n: float | None = None,
+                      evidence: str = "") -> BenchPoint:
     """One isometric point from one hold or explicit window (role decided later by :func:`assign_roles`).
 
     Parameters
     ----------
-    data : dict of numpy.ndarray
+    data : dict of numpy.ndarray or TrialData
         The trial's tidy columns (``time``, ``length``, ``force``, optional ``activation``).
     trial : Trial
     rate_hz : float
@@ -107,6 +108,8 @@ def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activat
         Shortest plateau of a detected (not explicit) window [s].
     baseline_n : float, optional
         Pre-stimulus force [N] of the stimulated trial an explicit window lies in; subtracted later.
+    evidence : str
+        How the protocol was decided, kept on the point.
 
     Returns
     -------
@@ -144,7 +147,7 @@ def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activat
                       window_s=(float(t[i0]), float(t[i1 - 1])), length_m=mean_length, force_n=total,
                       velocity_m_s=0.0, activation=activation, activation_unit=activation_unit,
                       total_force_n=total, passive_force_n=None, detection=trial.description,
-                      diagnostics=diagnostics, warnings=tuple(warnings))
+                      diagnostics=diagnostics, warnings=tuple(warnings), evidence=evidence)
 
 
 def assign_roles(points: list[BenchPoint], passive_fraction: float) -> list[BenchPoint]:

@@ -40,6 +40,7 @@ from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
 from actuator_design.work.extract.isometric import plateau_tolerance
 from actuator_design.work.extract.signals import derivative, drift, median, noise_level, runs, savgol_window, smooth
+from actuator_design.work.extract.trialdata import TrialData
 
 #: Longest constant-force window [s] (velocity changes with length during a release).
 WINDOW_S = 0.03
@@ -82,13 +83,14 @@ def shortening_phase(v: np.ndarray, r0: int, r1: int, rate_hz: float) -> tuple[i
     return s0, max(s1 - trim, s0 + min(5, s1 - s0))
 
 
-def recoil_end(force, fs, r0: int, r1: int, rate_hz: float, min_window_s: float = MIN_WINDOW_S) -> int:
+def recoil_end(force, fs, sigma: float, r0: int, r1: int, rate_hz: float, min_window_s: float = MIN_WINDOW_S) -> int:
     """Half a smoothing span after the first sample of the release run ``[r0, r1)`` from which the smoothed
     force ``fs`` stays at the run's load level for ``min_window_s`` (the end of the recoil, where the
-    smoothed velocity no longer sees it; ``r0`` when the force never settles there)."""
+    smoothed velocity no longer sees it; ``r0`` when the force never settles there); ``sigma``: the
+    force noise [N] (:func:`.signals.noise_level`)."""
     skip = min(int(SPAN_S * rate_hz), (r1 - r0) // 2)
-    level = float(np.median(force[r0 + skip:r1]))
-    tol = max(4.0 * noise_level(force), RECOIL_BAND * abs(level), 1e-12)
+    level = median(force[r0 + skip:r1])
+    tol = max(4.0 * sigma, RECOIL_BAND * abs(level), 1e-12)
     need = max(int(np.ceil(min_window_s * rate_hz)), 5)
     settled = [a + r0 for a, b in runs(np.abs(fs[r0:r1] - level) <= tol) if b - a >= need]
     if not settled:
@@ -111,12 +113,11 @@ def hold_window(t, force, length, r0: int, rate_hz: float) -> tuple[int, int]:
     return max(h0, h1 - int(HOLD_S * rate_hz), 0) if h1 - h0 >= 3 else max(h1 - 3, 0), h1
 
 
-def _constant_force_window(force, fs, r0, s0, s1, rate_hz, window_s, min_window_s, label, source):
+def _constant_force_window(force, fs, sigma, r0, s0, s1, rate_hz, window_s, min_window_s, label, source):
     """First run ``[i0, i1)`` in ``[s0, s1)`` within the band of the load level (median while shortening
-    from the release ``r0``)."""
+    from the release ``r0``; ``sigma`` the force noise [N])."""
     skip = min(int(SPAN_S * rate_hz), (s1 - r0) // 2)
     level = median(force[r0 + skip:s1])
-    sigma = noise_level(force)
     tol = max(4.0 * sigma, 0.02 * abs(level), 1e-12)
     need = max(int(np.ceil(min_window_s * rate_hz)), 5)
     settled = [(a + s0, b + s0) for a, b in runs(np.abs(fs[s0:s1] - level) <= tol) if b - a >= need]
@@ -128,13 +129,13 @@ def _constant_force_window(force, fs, r0, s0, s1, rate_hz, window_s, min_window_
     return i0, min(settled[0][1], i0 + max(int(round(window_s * rate_hz)), need)), tol, sigma
 
 
-def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
-                     window_s: float = WINDOW_S, min_window_s: float = MIN_WINDOW_S) -> BenchPoint:
+def extract_isotonic(data, trial, rate_hz: float, *, source: str, activation_unit=None,
+                     window_s: float = WINDOW_S, min_window_s: float = MIN_WINDOW_S, evidence: str = "") -> BenchPoint:
     """One (force, shortening velocity) point from one quick-release trial (rules in the module doc).
 
     Parameters
     ----------
-    data : dict of numpy.ndarray
+    data : dict of numpy.ndarray or TrialData
         The trial's tidy columns (``time``, ``length``, ``force``, optional ``activation``).
     trial : Trial
     rate_hz : float
@@ -142,6 +143,8 @@ def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activati
     activation_unit : str, optional
     window_s, min_window_s : float
         Longest and shortest constant-force window [s].
+    evidence : str
+        How the protocol was decided, kept on the point.
 
     Returns
     -------
@@ -156,19 +159,19 @@ def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activati
         The muscle never shortens, or the force never settles to a constant level while it does.
     """
     label = str(trial.trial)
+    data = TrialData.of(data, rate_hz)
     t, force, length = data["time"], data["force"], data["length"]
-    v = -derivative(length, rate_hz, SPAN_S)
-    fs = smooth(force, rate_hz, SPAN_S)
+    v, fs = data.shortening(SPAN_S), data.smooth("force", SPAN_S)
     if trial.explicit:
         i0, i1 = trial.active_start - trial.start, trial.active_stop - trial.start
         extra = {"release_s": None, "isometric_force_n": None}
     else:
         after = trial.active_start - trial.start if trial.detection in ("stim channel", "protocol array") else 0
         r0, r1, threshold = release_index(v, rate_hz, label, source, after=max(after - int(GUARD_S * rate_hz), 0))
-        start = recoil_end(force, fs, r0, r1, rate_hz, min_window_s)
+        start = recoil_end(force, fs, data.noise("force"), r0, r1, rate_hz, min_window_s)
         s0, s1 = shortening_phase(v, start, r1, rate_hz)
-        i0, i1, tol, sigma = _constant_force_window(force, fs, r0, start, s1, rate_hz, window_s, min_window_s,
-                                                    label, source)
+        i0, i1, tol, sigma = _constant_force_window(force, fs, data.noise("force"), r0, start, s1, rate_hz, window_s,
+                                                    min_window_s, label, source)
         h0, h1 = hold_window(t, force, length, r0, rate_hz)
         extra = {"release_s": float(t[r0]), "shortening_end_s": float(t[s1 - 1]),
                  "isometric_force_n": float(np.mean(force[h0:h1])), "hold_window_s": [float(t[h0]), float(t[h1 - 1])],
@@ -190,4 +193,4 @@ def extract_isotonic(data: dict, trial, rate_hz: float, *, source: str, activati
                       window_s=(float(t[i0]), float(t[i1 - 1])), length_m=float(np.mean(length[i0:i1])),
                       force_n=float(np.mean(f)), velocity_m_s=mean_v, activation=activation,
                       activation_unit=activation_unit, detection=trial.description, diagnostics=diagnostics,
-                      warnings=tuple(warnings))
+                      warnings=tuple(warnings), evidence=evidence)

@@ -13,20 +13,22 @@ import numpy as np
 
 from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
-from actuator_design.work.extract.signals import derivative, drift, median, runs, savgol_window, smooth
+from actuator_design.work.extract.signals import drift, median, runs, savgol_window, smooth
+from actuator_design.work.extract.trialdata import TrialData
 from actuator_design.work.extract.isotonic import MIN_VELOCITY_M_S
 
 #: Shortest constant-velocity ramp accepted [s].
 MIN_RAMP_S = 0.02
 
 
-def extract_isovelocity(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
-                        at_length=None, min_ramp_s: float = MIN_RAMP_S) -> BenchPoint:
+def extract_isovelocity(data, trial, rate_hz: float, *, source: str, activation_unit=None,
+                        at_length=None, min_ramp_s: float = MIN_RAMP_S, evidence: str = "") -> BenchPoint:
     """One (velocity, force) point at ``at_length`` from one constant-velocity ramp.
 
     Parameters
     ----------
-    data : dict of numpy.ndarray
+    data : dict of numpy.ndarray or TrialData
+        The trial's tidy columns (``time``, ``length``, ``force``, optional ``activation``).
     trial : Trial
     rate_hz : float
     source : str
@@ -34,6 +36,9 @@ def extract_isovelocity(data: dict, trial, rate_hz: float, *, source: str, activ
     at_length : float, optional
         Length [m] at which the force is taken; must lie inside the ramp. None: the ramp's mid-length.
     min_ramp_s : float
+        Shortest constant-velocity ramp [s].
+    evidence : str
+        How the protocol was decided, kept on the point.
 
     Raises
     ------
@@ -41,8 +46,9 @@ def extract_isovelocity(data: dict, trial, rate_hz: float, *, source: str, activ
         No constant-velocity ramp, or ``at_length`` outside the ramp.
     """
     label = str(trial.trial)
+    data = TrialData.of(data, rate_hz)
     t, force, length = data["time"], data["force"], data["length"]
-    v = -derivative(length, rate_hz)
+    v = data.shortening()
     if trial.explicit:
         i0, i1 = trial.active_start - trial.start, trial.active_stop - trial.start
     else:
@@ -78,5 +84,4 @@ def extract_isovelocity(data: dict, trial, rate_hz: float, *, source: str, activ
     return BenchPoint(protocol="isovelocity", role="active", source=source, trial=trial.trial,
                       window_s=(float(t[i0]), float(t[i1 - 1])), length_m=chosen, force_n=f_at,
                       velocity_m_s=float(np.mean(vw)), activation=activation, activation_unit=activation_unit,
-                      detection=trial.description,
-                      diagnostics=diagnostics)
+                      detection=trial.description, diagnostics=diagnostics, evidence=evidence)

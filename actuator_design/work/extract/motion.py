@@ -46,11 +46,12 @@ class Stroke:
     peak_m_s: float
 
 
-def strokes(length: np.ndarray, rate_hz: float) -> list[Stroke]:
-    """The strokes of a length signal [m] sampled at ``rate_hz`` (rules in the module doc)."""
+def strokes(length: np.ndarray, rate_hz: float, velocity: np.ndarray | None = None) -> list[Stroke]:
+    """The strokes of a length signal [m] sampled at ``rate_hz`` (rules in the module doc);
+    ``velocity``: its shortening velocity ``-dL/dt`` over ``SPAN_S`` [m/s] when already computed."""
     if len(length) < 7:
         return []
-    v = -derivative(length, rate_hz, SPAN_S)
+    v = -derivative(length, rate_hz, SPAN_S) if velocity is None else velocity
     sigma = noise_level(v)
     need = max(3, int(MIN_STROKE_S * rate_hz))
     found: list[Stroke] = []

@@ -32,8 +32,9 @@ from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, Ski
 from actuator_design.errors import UsageError, ValidationError
 from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, stimulated
 from actuator_design.work.extract.protocol import metadata_protocol
-from actuator_design.work.extract.signals import derivative, median, percentiles, smooth
-from actuator_design.work.extract.trials import column_view, find_trials
+from actuator_design.work.extract.signals import median, percentiles
+from actuator_design.work.extract.trialdata import TrialData
+from actuator_design.work.extract.trials import FLOAT_COLUMNS, require_time, table_columns, trials_of
 
 PROTOCOL_CHOICES = ("auto",) + PROTOCOLS
 WORK_LOOP = "work loop"
@@ -78,45 +79,52 @@ def _rate(meta: dict, time: np.ndarray, source) -> float:
     return float(1.0 / np.median(dt))
 
 
-def classify(data: dict, rate_hz: float) -> tuple[str, str]:
+def classify(data, rate_hz: float) -> tuple[str, str]:
     """Protocol of one trial from its length and force signals, and the evidence (rules in the module doc).
+
+    Parameters
+    ----------
+    data : dict of numpy.ndarray or TrialData
+        The trial's ``length`` [m] and ``force`` [N].
+    rate_hz : float
 
     Returns
     -------
     (str, str)
         ``"isometric"``, ``"isotonic"``, ``"isovelocity"`` or ``"work loop"``, and why.
     """
-    kind, evidence, _ = _held_or_looping(data, rate_hz)
-    return (kind, evidence) if kind is not None else _moving_kind(data, rate_hz)
+    data = TrialData.of(data, rate_hz)
+    kind, evidence, _ = _held_or_looping(data)
+    return (kind, evidence) if kind is not None else _moving_kind(data)
 
 
-def _held_or_looping(data: dict, rate_hz: float) -> tuple[str | None, str | None, list | None]:
+def _held_or_looping(data: TrialData) -> tuple[str | None, str | None, list | None]:
     """The first rules of :func:`classify`: ``("isometric", evidence, None)``, ``("work loop",
     evidence, strokes)``, or ``(None, None, strokes)`` for a length that moves otherwise (the
     strokes of :func:`.motion.strokes`)."""
-    length = smooth(data["length"], rate_hz)
+    length = data.smooth("length")
     low, high = percentiles(length, (1, 99))
     span = float(high - low)
     middle = abs(median(length))
     if span <= isometric.ISOMETRIC_LENGTH_FRACTION * middle:
         return "isometric", f"signals: length stays within {span * 1e3:.3g} mm (0.5 % of {middle * 1e3:.4g} mm)", None
-    moves = motion.strokes(data["length"], rate_hz)
+    moves = motion.strokes(data["length"], data.rate_hz, data.shortening(motion.SPAN_S))
     if motion.is_work_loop(moves):
         return WORK_LOOP, motion.describe_work_loop(moves, data["length"]), moves
     return None, None, moves
 
 
-def _moving_kind(data: dict, rate_hz: float) -> tuple[str, str]:
+def _moving_kind(data: TrialData) -> tuple[str, str]:
     """The last rule of :func:`classify`: a moving trial's ramp (constant velocity) or release
     (constant force), and the evidence."""
-    v = -derivative(data["length"], rate_hz)
+    v = data.shortening()
     # "moving" is judged against the typical speed of the motion, not its peak: a release's recoil (the
     # series elasticity giving up force) is brief and much faster than the shortening that follows
     speed = np.abs(v)
     typical = float(np.median(speed[speed > isotonic.MIN_VELOCITY_M_S])) if np.any(
         speed > isotonic.MIN_VELOCITY_M_S) else float(np.max(speed))
     moving = speed > max(isotonic.MIN_VELOCITY_M_S, 0.2 * typical)
-    vm, fm = v[moving], smooth(data["force"], rate_hz)[moving]
+    vm, fm = v[moving], data.smooth("force")[moving]
     centre_v, centre_f = median(vm), median(fm)
     steady_v = float(np.mean(np.abs(vm - centre_v) <= 0.05 * abs(centre_v)))
     steady_f = float(np.mean(np.abs(fm - centre_f) <= 0.02 * abs(centre_f)))
@@ -125,21 +133,22 @@ def _moving_kind(data: dict, rate_hz: float) -> tuple[str, str]:
                   f"constant force")
 
 
-def _cut_restretch(data: dict, trial, rate_hz: float, moves=None) -> tuple[dict, str | None]:
+def _cut_restretch(data: TrialData, trial, moves=None) -> tuple[TrialData, str | None]:
     """The trial's data without a re-stretch ramp after its release, and a note when one was cut
     (``moves``: the strokes of ``data["length"]`` when already found)."""
     if "length" not in data or trial.explicit:
         return data, None
-    moves = motion.strokes(data["length"], rate_hz) if moves is None else moves
+    if moves is None:
+        moves = motion.strokes(data["length"], data.rate_hz, data.shortening(motion.SPAN_S))
     cut = motion.restretch_start(moves, after=trial.active_start - trial.start)
     if cut is None or motion.is_work_loop(moves):
         return data, None
     t = data["time"]
     note = f"re-stretch ramp from {t[cut]:.4g} s to the trial's end excluded"
-    return {c: a[:cut] for c, a in data.items()}, note
+    return data.head(cut), note
 
 
-def _decide(trial, data, rate_hz, protocol, fallback) -> tuple[str, str, dict]:
+def _decide(trial, data: TrialData, protocol, fallback) -> tuple[str, str, TrialData]:
     """The trial's protocol, its evidence and the data to extract from (order of the module doc).
 
     A re-stretch ramp is cut off before the signals are read, and off releases and ramps.
@@ -151,15 +160,15 @@ def _decide(trial, data, rate_hz, protocol, fallback) -> tuple[str, str, dict]:
     elif fallback is not None:
         kind, evidence = fallback
     else:
-        kind, evidence, moves = _held_or_looping(data, rate_hz)
+        kind, evidence, moves = _held_or_looping(data)
         if kind is None:                 # a release or a ramp: classified after any re-stretch is cut
-            data, cut = _cut_restretch(data, trial, rate_hz, moves)
-            kind, evidence = classify(data, rate_hz) if cut else _moving_kind(data, rate_hz)
+            data, cut = _cut_restretch(data, trial, moves)
+            kind, evidence = classify(data, data.rate_hz) if cut else _moving_kind(data)
             if cut:
                 evidence = f"{evidence}; {cut}"
         return kind, evidence, data
     if kind in ("isotonic", "isovelocity"):
-        data, cut = _cut_restretch(data, trial, rate_hz)
+        data, cut = _cut_restretch(data, trial)
         if cut:
             evidence = f"{evidence}; {cut}"
     return kind, evidence, data
@@ -173,26 +182,23 @@ def _context(trial, auto_trials):
     return None
 
 
-def _one_point(kind, evidence, data, trial, rate, table, settings, source, unit, context):
-    """The point of one trial, with its evidence (dispatch to the extractor of ``kind``)."""
+def _one_point(kind, evidence, data: TrialData, trial, settings, source, unit, context, force):
+    """The point of one trial, with its evidence (dispatch to the extractor of ``kind``; ``force``: the
+    whole table's force [N], for the baseline of an explicit window inside a stimulated trial)."""
     stimulated_trial = not trial.explicit and (trial.stimulus is not None or trial.detection == "stim channel")
+    rate, common = data.rate_hz, {"source": source, "activation_unit": unit, "evidence": evidence}
     if kind == "isometric" and stimulated_trial:
-        return stimulated.extract_stimulated(data, trial, rate, source=source, activation_unit=unit,
-                                             evidence=evidence)
+        return stimulated.extract_stimulated(data, trial, rate, **common)
     if kind == "isometric":
         baseline = None
         if trial.explicit and context is not None and context.active_start - context.start >= 5 \
                 and trial.start >= context.active_start and context.detection != "trial column":
-            baseline = float(np.median(table["force"].to_numpy(dtype=float)[context.start:context.active_start]))
-        point = isometric.extract_isometric(data, trial, rate, source=source, activation_unit=unit,
-                                            min_window_s=settings.min_plateau_s, baseline_n=baseline)
-    elif kind == "isotonic":
-        point = isotonic.extract_isotonic(data, trial, rate, source=source, activation_unit=unit,
-                                          window_s=settings.isotonic_window_s)
-    else:
-        point = isovelocity.extract_isovelocity(data, trial, rate, source=source, activation_unit=unit,
-                                                at_length=settings.at_length_m)
-    return replace(point, evidence=evidence)
+            baseline = median(force[context.start:context.active_start])
+        return isometric.extract_isometric(data, trial, rate, min_window_s=settings.min_plateau_s,
+                                           baseline_n=baseline, **common)
+    if kind == "isotonic":
+        return isotonic.extract_isotonic(data, trial, rate, window_s=settings.isotonic_window_s, **common)
+    return isovelocity.extract_isovelocity(data, trial, rate, at_length=settings.at_length_m, **common)
 
 
 def extract_table(table, *, protocol: str = "auto", window=None, settings: ExtractSettings | None = None,
@@ -239,11 +245,13 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
     if isinstance(window, str) or (window is not None and len(window) == 2
                                    and all(isinstance(w, (int, float)) for w in window)):
         window = [window]
-    trials = find_trials(table, windows=window, source=source)
-    auto_trials = _auto_trials(table, source) if window else []
+    require_time(table, source)
+    columns = table_columns(table)
+    trials = trials_of(columns, meta, windows=window, source=source)
+    auto_trials = _auto_trials(columns, meta, source) if window else []
     fallback = (profile_protocol, f"rig profile: protocol = '{profile_protocol}'") if profile_protocol \
         else metadata_protocol(meta.get("header"))
-    iso, others, skipped = _extract_trials(table, trials, auto_trials, protocol, fallback, settings, source)
+    iso, others, skipped = _extract_columns(columns, meta, trials, auto_trials, protocol, fallback, settings, source)
     if not iso and not others and skipped:
         raise ValidationError(skipped[0].reason, source=source)
     iso = passive.subtract_passive(isometric.assign_roles(iso, settings.passive_fraction),
@@ -253,35 +261,41 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
 
 
 def _extract_trials(table, trials, auto_trials, protocol, fallback, settings, source):
-    """Isometric points, other points and skipped trials of ``trials`` (evidence decided per trial)."""
+    """Isometric points, other points and skipped trials of ``trials`` of ``table`` (evidence decided
+    per trial; :func:`_extract_columns` on the table's columns)."""
     meta = table.attrs.get("actuator_design") or {}
-    table = column_view(table)
-    arrays = {c: table[c].to_numpy(dtype=float) for c in ("time", "length", "force", "activation") if c in table}
-    rate = _rate(meta, arrays["time"], source)
-    unit = meta.get("activation_unit") if "activation" in table else None
+    return _extract_columns(table_columns(table), meta, trials, auto_trials, protocol, fallback, settings, source)
+
+
+def _extract_columns(columns, meta, trials, auto_trials, protocol, fallback, settings, source):
+    """Isometric points, other points and skipped trials of ``trials``, from the table's columns
+    (:func:`.trials.table_columns`) and metadata ``meta``."""
+    rate = _rate(meta, columns["time"], source)
+    unit = meta.get("activation_unit") if "activation" in columns else None
+    arrays = {c: columns[c] for c in FLOAT_COLUMNS if c in columns}
     iso, others, skipped = [], [], []
     for trial in trials:
         context = _context(trial, auto_trials) if trial.explicit else None
         if context is not None and context.hint:
             trial = replace(trial, hint=context.hint, evidence=f"window inside trial {context.trial}; {context.evidence}")
-        data = {c: a[trial.start:trial.stop] for c, a in arrays.items()}
-        kind, evidence, data = _decide(trial, data, rate, protocol, fallback)
+        data = TrialData({c: a[trial.start:trial.stop] for c, a in arrays.items()}, rate)
+        kind, evidence, data = _decide(trial, data, protocol, fallback)
         if kind == WORK_LOOP:
             skipped.append(SkippedTrial(source, trial.trial, WORK_LOOP, evidence,
                                         f"trial {trial.trial} is a work-loop trial ({evidence}); a work loop gives "
                                         "no steady-state point: analyse it with `actuator-design workloop`"))
             continue
-        point = _one_point(kind, evidence, data, trial, rate, table, settings, source, unit, context)
+        point = _one_point(kind, evidence, data, trial, settings, source, unit, context, columns["force"])
         if point.warnings and settings.strict:
             raise ValidationError(f"trial {trial.trial} refused under strict: {point.warnings[0]}", source=source)
         (iso if point.protocol == "isometric" else others).append(point)
     return iso, others, skipped
 
 
-def _auto_trials(table, source):
+def _auto_trials(columns, meta, source):
     """The trials detection finds without windows (empty when it finds none)."""
     try:
-        return find_trials(table, source=source)
+        return trials_of(columns, meta, source=source)
     except ValidationError:
         return []
 

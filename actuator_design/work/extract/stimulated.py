@@ -46,13 +46,13 @@ def _plateau(t, force, a, b, rate_hz, label, source):
     return i0 + a, i1 + a, extra
 
 
-def extract_stimulated(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
+def extract_stimulated(data, trial, rate_hz: float, *, source: str, activation_unit=None,
                        evidence: str = "") -> BenchPoint:
     """One isometric point (plateau or peak, rules in the module doc) from one stimulated trial.
 
     Parameters
     ----------
-    data : dict of numpy.ndarray
+    data : dict of numpy.ndarray or TrialData
         The trial's tidy columns (``time`` [s], ``length`` [m], ``force`` [N], optional ``activation``).
     trial : Trial
         Found from the protocol array or the stim channel; its active segment is the stimulus.

@@ -192,16 +192,29 @@ def _from_protocol(time, steps, source) -> list[Trial]:
     return trials
 
 
-def column_view(table):
-    """``table`` without its ``attrs``, sharing its columns (no copy).
+#: The columns extraction reads as float arrays (the rest, ``trial`` and ``stim``, keep their dtype).
+FLOAT_COLUMNS = ("time", "length", "force", "activation")
+
+
+def table_columns(table) -> dict:
+    """The columns of a tidy table that trials and extraction read, as numpy arrays, taken once.
 
     pandas deep-copies a frame's ``attrs`` into every column it hands out; for a rig recording's
     metadata (header, calibration, mapping) that costs more than the extraction's arithmetic on the
-    column, so the extraction reads its columns from this view and its metadata once.
+    column, so the columns are read from one view of the table without its ``attrs``.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``time``, ``length``, ``force``, ``activation`` (float) and ``trial``, ``stim`` (as stored), those
+        the table has.
     """
     import pandas as pd
 
-    return pd.DataFrame(table, copy=False)
+    view = pd.DataFrame(table, copy=False)
+    columns = {c: view[c].to_numpy(dtype=float) for c in FLOAT_COLUMNS if c in view}
+    columns.update({c: view[c].to_numpy() for c in ("trial", "stim") if c in view})
+    return columns
 
 
 def find_trials(table, *, windows=None, source=None) -> list[Trial]:
@@ -227,13 +240,22 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
         No time column; a window outside the data or spanning two trials; nothing to find trials
         from (no trial ids, no stimulus in the protocol, no stim channel, no window).
     """
+    require_time(table, source)
+    return trials_of(table_columns(table), table.attrs.get("actuator_design") or {}, windows=windows, source=source)
+
+
+def require_time(table, source) -> None:
+    """Refuse (ValidationError) a table without a ``time`` column, naming ``source``."""
     if "time" not in table:
         raise ValidationError("the table has no time column; trials and windows need time (give a sample "
                               "rate in a rig profile)", source=source)
-    meta = table.attrs.get("actuator_design") or {}
-    table = column_view(table)
-    time = table["time"].to_numpy(dtype=float)
-    trial_ids = table["trial"].to_numpy() if "trial" in table else None
+
+
+def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[Trial]:
+    """:func:`find_trials` on the columns of :func:`table_columns` (``time`` among them) and the
+    table's metadata ``meta``."""
+    time = columns["time"]
+    trial_ids = columns.get("trial")
     if windows:
         parsed = [parse_window(w) if isinstance(w, str) else (float(w[0]), float(w[1])) for w in windows]
         if trial_ids is None and np.any(np.diff(time) <= 0):  # pragma: no cover - read_bench refuses it
@@ -248,8 +270,8 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
     steps = _protocol_trials(protocol_events(meta.get("protocol")))
     if steps:
         return _from_protocol(time, steps, source)
-    if "stim" in table and float(np.max(table["stim"].to_numpy())) > 0:
-        return _from_stim(time, table["stim"].to_numpy(dtype=float))
+    if "stim" in columns and float(np.max(columns["stim"])) > 0:
+        return _from_stim(time, np.asarray(columns["stim"], dtype=float))
     raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step and "
                           "there is no stim channel (or it never fires); map the stim channel with --map "
                           "stim=<channel> or give --window T0:T1", source=source)
