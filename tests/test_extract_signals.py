@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from actuator_design.work.extract.signals import drift, median, percentiles
+from actuator_design.work.extract.signals import drift, mean, median, percentiles, runs, std
 
 RATE_HZ = 1000.0
 
@@ -82,3 +82,37 @@ def test_percentiles_of_data_with_nan_are_nan(where):
     x = _plateau(np.random.default_rng(5), 60)
     x[where] = np.nan
     assert all(np.isnan(percentiles(x, [1, 50, 99]))) and all(np.isnan(np.percentile(x, [1, 50, 99])))
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 7, 8, 9, 100, 127, 128, 129, 350, 551])
+def test_mean_and_std_are_numpys_bit_for_bit(n):
+    rng = np.random.default_rng(2000 + n)
+    for _ in range(25):
+        x = _plateau(rng, n + 1)[rng.integers(0, 2):][:n]   # also odd offsets into the buffer
+        assert mean(x) == np.mean(x)
+        assert std(x) == np.std(x)
+        if x.size > 1:
+            assert std(x, ddof=1) == np.std(x, ddof=1)
+        mask = x > np.median(x)
+        assert mean(mask) == np.mean(mask)                # shares of samples, as the classifier takes them
+
+
+def test_mean_and_std_of_too_few_samples_are_nan_as_numpy_says():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert np.isnan(mean(np.empty(0))) and np.isnan(std(np.ones(1), ddof=1))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_runs_are_the_true_stretches(seed):
+    rng = np.random.default_rng(seed)
+    mask = rng.random(rng.integers(1, 400)) < rng.uniform(0.05, 0.95)
+    want, start = [], None
+    for i, m in enumerate(list(mask) + [False]):           # a plain loop as the independent reference
+        if m and start is None:
+            start = i
+        elif not m and start is not None:
+            want.append((start, i))
+            start = None
+    assert runs(mask) == want
+    assert runs(np.zeros(0, bool)) == [] and runs(np.ones(5, bool)) == [(0, 5)]

@@ -12,11 +12,13 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import math
+
 import numpy as np
 
 from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
-from actuator_design.work.extract.signals import drift, median, noise_level, smooth
+from actuator_design.work.extract.signals import drift, mean, median, noise_level, smooth, std
 
 #: Shortest steady plateau accepted [s].
 MIN_WINDOW_S = 0.2
@@ -67,9 +69,9 @@ def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
     """Noise, drift and length spread of a window."""
     f = force[i0:i1]
     out = {"window_duration_s": float(t[i1 - 1] - t[i0]) if i1 - i0 > 1 else 0.0, "n_samples": int(i1 - i0),
-           "force_noise_n": float(np.std(f, ddof=1)) if len(f) > 1 else 0.0,
+           "force_noise_n": std(f, ddof=1) if len(f) > 1 else 0.0,
            "force_drift_n": drift(t[i0:i1], f),
-           "force_sem_n": float(np.std(f, ddof=1) / np.sqrt(len(f))) if len(f) > 1 else 0.0,
+           "force_sem_n": std(f, ddof=1) / math.sqrt(len(f)) if len(f) > 1 else 0.0,
            "length_spread_mm": float(np.ptp(length[i0:i1]) * 1e3)}
     if extra:
         out.update(extra)
@@ -79,9 +81,9 @@ def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
 def _window_warnings(t, force, i0, i1) -> tuple[dict, list[str]]:
     """Tolerance and warnings of an explicit window: noise or drift beyond the plateau band."""
     sigma = noise_level(force[i0:i1])
-    level = float(np.mean(force[i0:i1]))
+    level = mean(force[i0:i1])
     tol = plateau_tolerance(level, sigma)
-    spread = float(np.std(force[i0:i1], ddof=1)) if i1 - i0 > 1 else 0.0
+    spread = std(force[i0:i1], ddof=1) if i1 - i0 > 1 else 0.0
     change = drift(t[i0:i1], force[i0:i1])
     warnings = []
     if abs(change) > tol or spread > tol:
@@ -133,13 +135,13 @@ def extract_isometric(data, trial, rate_hz: float, *, source: str, activation_un
         i0, i1, extra = steady_window(t[a:b], force[a:b], rate_hz, min_window_s=min_window_s, label=label,
                                       source=source)
         i0, i1 = i0 + a, i1 + a
-    mean_length = float(np.mean(length[i0:i1]))
+    mean_length = mean(length[i0:i1])
     spread = float(np.ptp(smooth(length[i0:i1], rate_hz)))
     if not trial.explicit and spread > ISOMETRIC_LENGTH_FRACTION * abs(mean_length):
         raise ValidationError(f"trial {label} is not isometric: length changes by {spread * 1e3:.3g} mm over its "
                               "plateau; choose --protocol isotonic or isovelocity", source=source)
-    total = float(np.mean(force[i0:i1]))
-    activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
+    total = mean(force[i0:i1])
+    activation = mean(data["activation"][i0:i1]) if "activation" in data else None
     diagnostics = window_diagnostics(t, force, length, i0, i1, extra)
     if baseline_n is not None:
         diagnostics["baseline_force_n"] = baseline_n

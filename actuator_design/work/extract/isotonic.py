@@ -39,7 +39,7 @@ import numpy as np
 from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
 from actuator_design.work.extract.isometric import plateau_tolerance
-from actuator_design.work.extract.signals import derivative, drift, median, noise_level, runs, savgol_window, smooth
+from actuator_design.work.extract.signals import derivative, drift, mean, median, noise_level, runs, savgol_window, smooth, std
 from actuator_design.work.extract.trialdata import TrialData
 
 #: Longest constant-force window [s] (velocity changes with length during a release).
@@ -66,7 +66,7 @@ def release_index(v: np.ndarray, rate_hz: float, label: str, source, after: int 
     (5 times the velocity noise of the hold just before ``after``, or of the trial's first tenth)."""
     span = max(10, len(v) // 10)
     hold = v[after - span:after] if after >= span else v[:span]
-    threshold = max(5.0 * float(np.std(hold)), MIN_VELOCITY_M_S)
+    threshold = max(5.0 * std(hold), MIN_VELOCITY_M_S)
     need = max(5, int(0.005 * rate_hz))
     moving = [(a + after, b + after) for a, b in runs(v[after:] > threshold) if b - a >= need]
     if not moving:
@@ -174,23 +174,23 @@ def extract_isotonic(data, trial, rate_hz: float, *, source: str, activation_uni
                                                     min_window_s, label, source)
         h0, h1 = hold_window(t, force, length, r0, rate_hz)
         extra = {"release_s": float(t[r0]), "shortening_end_s": float(t[s1 - 1]),
-                 "isometric_force_n": float(np.mean(force[h0:h1])), "hold_window_s": [float(t[h0]), float(t[h1 - 1])],
+                 "isometric_force_n": mean(force[h0:h1]), "hold_window_s": [float(t[h0]), float(t[h1 - 1])],
                  "velocity_threshold_mm_s": threshold * 1e3, "tolerance_n": tol, "sensor_noise_n": sigma}
     f, vw = force[i0:i1], v[i0:i1]
-    mean_v = float(np.mean(vw))
+    mean_v = mean(vw)
     diagnostics = {"window_duration_s": float(t[i1 - 1] - t[i0]), "n_samples": int(i1 - i0),
-                   "force_noise_n": float(np.std(f, ddof=1)), "force_drift_n": drift(t[i0:i1], f),
+                   "force_noise_n": std(f, ddof=1), "force_drift_n": drift(t[i0:i1], f),
                    "velocity_drift_mm_s": drift(t[i0:i1], vw) * 1e3,
-                   "velocity_noise_mm_s": float(np.std(vw, ddof=1)) * 1e3,
+                   "velocity_noise_mm_s": std(vw, ddof=1) * 1e3,
                    "length_change_mm": float((length[i0] - length[i1 - 1]) * 1e3), **extra}
     warnings = []
     if abs(diagnostics["velocity_drift_mm_s"]) > MAX_VELOCITY_DRIFT * abs(mean_v) * 1e3:
         warnings.append(f"the velocity drifts by {diagnostics['velocity_drift_mm_s']:.3g} mm/s over the window "
                         f"(more than {MAX_VELOCITY_DRIFT:.0%} of its mean {mean_v * 1e3:.4g} mm/s): no steady "
                         "shortening")
-    activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
+    activation = mean(data["activation"][i0:i1]) if "activation" in data else None
     return BenchPoint(protocol="isotonic", role="active", source=source, trial=trial.trial,
-                      window_s=(float(t[i0]), float(t[i1 - 1])), length_m=float(np.mean(length[i0:i1])),
-                      force_n=float(np.mean(f)), velocity_m_s=mean_v, activation=activation,
+                      window_s=(float(t[i0]), float(t[i1 - 1])), length_m=mean(length[i0:i1]),
+                      force_n=mean(f), velocity_m_s=mean_v, activation=activation,
                       activation_unit=activation_unit, detection=trial.description, diagnostics=diagnostics,
                       warnings=tuple(warnings), evidence=evidence)

@@ -9,11 +9,13 @@ one length.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
-from actuator_design.work.extract.signals import drift, median, runs, savgol_window, smooth
+from actuator_design.work.extract.signals import drift, mean, median, runs, savgol_window, smooth, std
 from actuator_design.work.extract.trialdata import TrialData
 from actuator_design.work.extract.isotonic import MIN_VELOCITY_M_S
 
@@ -52,11 +54,11 @@ def extract_isovelocity(data, trial, rate_hz: float, *, source: str, activation_
     if trial.explicit:
         i0, i1 = trial.active_start - trial.start, trial.active_stop - trial.start
     else:
-        moving = np.abs(v) > max(MIN_VELOCITY_M_S, 5.0 * float(np.std(v[: max(10, len(v) // 10)])))
+        moving = np.abs(v) > max(MIN_VELOCITY_M_S, 5.0 * std(v[: max(10, len(v) // 10)]))
         if not moving.any():
             raise ValidationError(f"trial {label} never moves: no ramp to take a velocity from", source=source)
         centre = median(v[moving])
-        noise = float(np.std(np.diff(v[moving]))) / np.sqrt(2.0)
+        noise = std(np.diff(v[moving])) / math.sqrt(2.0)
         steady = np.abs(v - centre) <= max(0.05 * abs(centre), 3.0 * noise)
         spans = sorted(runs(steady & moving), key=lambda ab: ab[1] - ab[0])
         if not spans or (spans[-1][1] - spans[-1][0]) < max(5, min_ramp_s * rate_hz):
@@ -77,11 +79,11 @@ def extract_isovelocity(data, trial, rate_hz: float, *, source: str, activation_
     f_at = float(np.interp(chosen, seg_l[order], seg_f[order]))
     vw = v[i0:i1]
     diagnostics = {"window_duration_s": float(t[i1 - 1] - t[i0]), "n_samples": int(i1 - i0),
-                   "velocity_noise_mm_s": float(np.std(vw, ddof=1)) * 1e3,
+                   "velocity_noise_mm_s": std(vw, ddof=1) * 1e3,
                    "velocity_drift_mm_s": drift(t[i0:i1], vw) * 1e3,
                    "ramp_length_range_mm": [lo * 1e3, hi * 1e3], "at_length": "given" if at_length else "mid-ramp"}
-    activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
+    activation = mean(data["activation"][i0:i1]) if "activation" in data else None
     return BenchPoint(protocol="isovelocity", role="active", source=source, trial=trial.trial,
                       window_s=(float(t[i0]), float(t[i1 - 1])), length_m=chosen, force_n=f_at,
-                      velocity_m_s=float(np.mean(vw)), activation=activation, activation_unit=activation_unit,
+                      velocity_m_s=mean(vw), activation=activation, activation_unit=activation_unit,
                       detection=trial.description, diagnostics=diagnostics, evidence=evidence)

@@ -32,7 +32,7 @@ from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, Ski
 from actuator_design.errors import UsageError, ValidationError
 from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, stimulated
 from actuator_design.work.extract.protocol import metadata_protocol
-from actuator_design.work.extract.signals import median, percentiles
+from actuator_design.work.extract.signals import mean, median, percentiles
 from actuator_design.work.extract.trialdata import TrialData
 from actuator_design.work.extract.trials import FLOAT_COLUMNS, require_time, table_columns, trials_of
 
@@ -126,8 +126,8 @@ def _moving_kind(data: TrialData) -> tuple[str, str]:
     moving = speed > max(isotonic.MIN_VELOCITY_M_S, 0.2 * typical)
     vm, fm = v[moving], data.smooth("force")[moving]
     centre_v, centre_f = median(vm), median(fm)
-    steady_v = float(np.mean(np.abs(vm - centre_v) <= 0.05 * abs(centre_v)))
-    steady_f = float(np.mean(np.abs(fm - centre_f) <= 0.02 * abs(centre_f)))
+    steady_v = mean(np.abs(vm - centre_v) <= 0.05 * abs(centre_v))
+    steady_f = mean(np.abs(fm - centre_f) <= 0.02 * abs(centre_f))
     kind = "isovelocity" if steady_v > steady_f else "isotonic"
     return kind, (f"signals: while moving, {steady_v:.0%} of samples at constant velocity, {steady_f:.0%} at "
                   f"constant force")

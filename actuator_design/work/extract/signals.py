@@ -1,4 +1,9 @@
-"""Signal helpers shared by the protocol extractors: noise level, smoothing, derivative, steady runs."""
+"""Signal helpers shared by the protocol extractors: noise level, smoothing, derivative, steady runs.
+
+The statistics (:func:`median`, :func:`percentiles`, :func:`mean`, :func:`std`) give numpy's values bit
+for bit on 1-D float data, with the same arithmetic in the same order, without numpy's general-axis
+machinery: on a trial's few hundred samples that machinery costs several times the arithmetic.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +15,7 @@ from actuator_design.work.extract.savgol import savgol
 
 #: Savitzky–Golay window [s] used for smoothing and derivatives (odd sample count enforced).
 SMOOTHING_S = 0.021
+_SQRT2 = math.sqrt(2.0)
 
 
 def median(values) -> float:
@@ -21,13 +27,35 @@ def median(values) -> float:
     if n == 0:
         return float(np.median(a))             # NaN, with numpy's warning
     k = n // 2
+    part = a.copy()
     if n % 2:
-        part = np.partition(a, (k, n - 1))
+        part.partition((k, n - 1))
         middle = part[k]
     else:
-        part = np.partition(a, (k - 1, k, n - 1))
+        part.partition((k - 1, k, n - 1))
         middle = (part[k - 1] + part[k]) / 2
     return float("nan") if np.isnan(part[-1]) else float(middle)
+
+
+def mean(values) -> float:
+    """The mean of a 1-D float array, as :func:`numpy.mean` gives it: numpy's (pairwise) sum over the
+    count (NaN, with numpy's warning, when empty)."""
+    a = np.asarray(values, dtype=float)
+    if a.size == 0:
+        return float(np.mean(a))
+    return float(np.add.reduce(a)) / a.size
+
+
+def std(values, ddof: int = 0) -> float:
+    """The standard deviation of a 1-D float array, as :func:`numpy.std` gives it (``ddof`` as there):
+    the square root of the summed squared deviations from :func:`mean` over ``n - ddof`` (NaN, with
+    numpy's warning, when ``n <= ddof``)."""
+    a = np.asarray(values, dtype=float)
+    n = a.size
+    if n <= ddof:
+        return float(np.std(a, ddof=ddof))
+    d = a - float(np.add.reduce(a)) / n
+    return math.sqrt(float(np.add.reduce(d * d)) / (n - ddof))
 
 
 def percentiles(values, q) -> tuple[float, ...]:
@@ -76,8 +104,9 @@ def noise_level(values: np.ndarray) -> float:
     """Robust white-noise standard deviation from first differences: ``1.4826 MAD(diff)/sqrt(2)``."""
     if len(values) < 3:
         return 0.0
-    d = np.diff(values)
-    return float(1.4826 * median(np.abs(d - median(d))) / np.sqrt(2.0))
+    a = np.asarray(values, dtype=float)
+    d = a[1:] - a[:-1]
+    return 1.4826 * median(np.abs(d - median(d))) / _SQRT2
 
 
 def savgol_window(n: int, rate_hz: float, span_s: float = SMOOTHING_S) -> int:
@@ -106,15 +135,21 @@ def derivative(values: np.ndarray, rate_hz: float, span_s: float = SMOOTHING_S) 
 
 def runs(mask: np.ndarray) -> list[tuple[int, int]]:
     """Contiguous runs of True as half-open index ranges ``[start, stop)``."""
-    m = np.concatenate(([False], np.asarray(mask, dtype=bool), [False]))
-    edges = np.flatnonzero(np.diff(m.astype(np.int8)))
-    return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2])]
+    m = np.asarray(mask, dtype=bool)
+    if m.size == 0:
+        return []
+    edges = (np.flatnonzero(m[1:] != m[:-1]) + 1).tolist()
+    if m[0]:
+        edges.insert(0, 0)
+    if m[-1]:
+        edges.append(m.size)
+    return list(zip(edges[::2], edges[1::2]))
 
 
 def drift(t: np.ndarray, values: np.ndarray) -> float:
     """Change of the least-squares line through ``values`` over the span of ``t`` [unit]."""
     if len(t) < 2 or t[-1] == t[0]:
         return 0.0
-    x = t - np.mean(t)
-    slope = np.dot(x, values - np.mean(values)) / np.dot(x, x)      # least-squares slope, closed form
+    x = t - mean(t)
+    slope = np.dot(x, values - mean(values)) / np.dot(x, x)      # least-squares slope, closed form
     return float(slope * (t[-1] - t[0]))

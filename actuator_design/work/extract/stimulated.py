@@ -24,7 +24,7 @@ import numpy as np
 from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
 from actuator_design.work.extract.isometric import steady_window, window_diagnostics
-from actuator_design.work.extract.signals import median, noise_level, savgol_window, smooth
+from actuator_design.work.extract.signals import mean, median, noise_level, savgol_window, smooth
 
 #: Savitzky–Golay span [s] of the force whose maximum is the peak.
 PEAK_SPAN_S = 0.002
@@ -78,7 +78,7 @@ def extract_stimulated(data, trial, rate_hz: float, *, source: str, activation_u
     plateau = _plateau(t, force, a, b, rate_hz, label, source)
     if plateau is not None:
         i0, i1, extra = plateau
-        total, measure = float(np.mean(force[i0:i1])), "plateau mean"
+        total, measure = mean(force[i0:i1]), "plateau mean"
     else:
         half = savgol_window(len(force), rate_hz, PEAK_SPAN_S) // 2
         i0, i1 = max(k - half, 0), min(k + half + 1, len(force))
@@ -92,9 +92,9 @@ def extract_stimulated(data, trial, rate_hz: float, *, source: str, activation_u
     if a >= MIN_BASELINE_SAMPLES:
         diagnostics["baseline_force_n"] = median(force[:a])
         diagnostics["baseline_s"] = [float(t[0]), float(t[a - 1])]
-    activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
+    activation = mean(data["activation"][i0:i1]) if "activation" in data else None
     return BenchPoint(protocol="isometric", role="active", source=source, trial=trial.trial,
-                      window_s=(float(t[i0]), float(t[i1 - 1])), length_m=float(np.mean(length[i0:i1])),
+                      window_s=(float(t[i0]), float(t[i1 - 1])), length_m=mean(length[i0:i1]),
                       force_n=total, velocity_m_s=0.0, activation=activation, activation_unit=activation_unit,
                       total_force_n=total, detection=f"{trial.detection}; {measure} of the {trial.stimulus or 'stimulus'}",
                       evidence=evidence, diagnostics=diagnostics)
