@@ -5,7 +5,8 @@ window of ``w`` samples and takes its value (or ``d``-th derivative) at the wind
 ``V`` the ``w x (p + 1)`` Vandermonde matrix of the offsets ``t = -h .. h`` (``h = w // 2``) and
 ``P = pinv(V)``, the fitted coefficients of a window ``x`` are ``c = P x``, so
 
-- the interior samples are one correlation with the kernel ``d! P[d] / delta^d``;
+- the interior samples are one correlation with the kernel ``d! P[d] / delta^d`` (each output one dot
+  product of the kernel and its window, so a sample's value does not depend on the rest of the signal);
 - the first and last ``h`` samples take the polynomial fitted to the first or last window, evaluated
   at their own offsets: a fixed ``h x w`` matrix each (the ``mode="interp"`` edges of
   :func:`scipy.signal.savgol_filter`, which this reproduces to rounding).
@@ -74,14 +75,15 @@ def savgol(values, window: int, order: int, deriv: int = 0, delta: float = 1.0) 
         An even window, one not longer than the order, or one longer than the signal.
     """
     x = np.asarray(values, dtype=float)
-    if window % 2 == 0 or window <= order or window > x.size:
-        raise ValueError(f"savgol: window {window} must be odd, > order {order} and <= {x.size} samples")
+    n = x.size
+    if window % 2 == 0 or window <= order or window > n:
+        raise ValueError(f"savgol: window {window} must be odd, > order {order} and <= {n} samples")
     centre, head, tail = _kernels(int(window), int(order), int(deriv), float(delta))
     half = window // 2
-    out = np.empty_like(x)
-    out[half:x.size - half] = np.convolve(x, centre[::-1], mode="valid")
+    out = np.empty(n)
+    out[half:n - half] = np.correlate(x, centre, mode="valid")
     out[:half] = head @ x[:window]
-    out[x.size - half:] = tail @ x[x.size - window:]
+    out[n - half:] = tail @ x[n - window:]
     return out
 
 

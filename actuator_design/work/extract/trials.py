@@ -199,9 +199,10 @@ FLOAT_COLUMNS = ("time", "length", "force", "activation")
 def table_columns(table) -> dict:
     """The columns of a tidy table that trials and extraction read, as numpy arrays, taken once.
 
-    pandas deep-copies a frame's ``attrs`` into every column it hands out; for a rig recording's
-    metadata (header, calibration, mapping) that costs more than the extraction's arithmetic on the
-    column, so the columns are read from one view of the table without its ``attrs``.
+    pandas deep-copies a frame's ``attrs`` into every column it hands out, and builds a Series for
+    each; for a rig recording's metadata (header, calibration, mapping) that costs more than the
+    extraction's arithmetic on the column, so the values are taken once, as one array, and the
+    ``trial`` ids (which keep their integer type) from a view of the table without its ``attrs``.
 
     Returns
     -------
@@ -211,9 +212,13 @@ def table_columns(table) -> dict:
     """
     import pandas as pd
 
-    view = pd.DataFrame(table, copy=False)
-    columns = {c: view[c].to_numpy(dtype=float) for c in FLOAT_COLUMNS if c in view}
-    columns.update({c: view[c].to_numpy() for c in ("trial", "stim") if c in view})
+    names = list(table.columns)
+    values = table.to_numpy()
+    columns = {c: np.asarray(values[:, names.index(c)], dtype=float) for c in FLOAT_COLUMNS if c in names}
+    if "stim" in names:
+        columns["stim"] = values[:, names.index("stim")]
+    if "trial" in names:
+        columns["trial"] = pd.DataFrame(table, copy=False)["trial"].to_numpy()
     return columns
 
 
