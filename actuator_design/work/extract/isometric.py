@@ -68,10 +68,10 @@ def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_windo
 def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
     """Noise, drift and length spread of a window."""
     f = force[i0:i1]
+    noise = std(f, ddof=1) if len(f) > 1 else 0.0
     out = {"window_duration_s": float(t[i1 - 1] - t[i0]) if i1 - i0 > 1 else 0.0, "n_samples": int(i1 - i0),
-           "force_noise_n": std(f, ddof=1) if len(f) > 1 else 0.0,
-           "force_drift_n": drift(t[i0:i1], f),
-           "force_sem_n": std(f, ddof=1) / math.sqrt(len(f)) if len(f) > 1 else 0.0,
+           "force_noise_n": noise, "force_drift_n": drift(t[i0:i1], f),
+           "force_sem_n": noise / math.sqrt(len(f)) if len(f) > 1 else 0.0,
            "length_spread_mm": float(np.ptp(length[i0:i1]) * 1e3)}
     if extra:
         out.update(extra)

@@ -55,9 +55,9 @@ def strokes(length: np.ndarray, rate_hz: float, velocity: np.ndarray | None = No
     sigma = noise_level(v)
     need = max(3, int(MIN_STROKE_S * rate_hz))
     found: list[Stroke] = []
-    for sign in (1, -1):
-        threshold = max(MIN_VELOCITY_M_S, 5.0 * sigma, STROKE_FRACTION * float(np.max(sign * v)))
-        for a, b in runs(sign * v > threshold):
+    for sign, fastest in ((1, float(v.max())), (-1, -float(v.min()))):
+        threshold = max(MIN_VELOCITY_M_S, 5.0 * sigma, STROKE_FRACTION * fastest)
+        for a, b in runs(v > threshold if sign > 0 else v < -threshold):
             if b - a >= need:
                 found.append(Stroke(a, b, sign, float(np.max(np.abs(v[a:b])))))
     found.sort(key=lambda s: s.start)

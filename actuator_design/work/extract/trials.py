@@ -164,14 +164,14 @@ def _from_windows(time, windows, trial_ids, source) -> list[Trial]:
 
 
 def _from_stim(time, stim) -> list[Trial]:
+    """One trial per stimulus train: pulses of the stim channel (above half its peak) closer than
+    ``STIM_MERGE_GAP_S`` from the end of one to the start of the next are one train."""
     high = stim > 0.5 * float(np.max(stim))
-    pulses = runs(high)
-    merged: list[list[int]] = []
-    for a, b in pulses:
-        if merged and time[a] - time[merged[-1][1] - 1] <= STIM_MERGE_GAP_S:
-            merged[-1][1] = b
-        else:
-            merged.append([a, b])
+    pulses = np.array(runs(high), dtype=np.intp).reshape(-1, 2)
+    gaps = time[pulses[1:, 0]] - time[pulses[:-1, 1] - 1]
+    first = np.concatenate(([0], np.flatnonzero(~(gaps <= STIM_MERGE_GAP_S)) + 1))
+    last = np.concatenate((first[1:] - 1, [len(pulses) - 1]))
+    merged = list(zip(pulses[first, 0].tolist(), pulses[last, 1].tolist()))
     bounds = [0] + [(merged[k][1] + merged[k + 1][0]) // 2 for k in range(len(merged) - 1)] + [len(time)]
     return [Trial(f"stim {k + 1}", bounds[k], bounds[k + 1], a, b, "stim channel")
             for k, (a, b) in enumerate(merged)]
