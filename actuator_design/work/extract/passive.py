@@ -51,8 +51,9 @@ def passive_at(length: float, passive: list[BenchPoint]) -> tuple[float, str] | 
     return None
 
 
-def _noted(point: BenchPoint, text: str) -> BenchPoint:
-    return replace(point, diagnostics={**(point.diagnostics or {}), "passive_subtraction": text})
+def _noted(point: BenchPoint, text: str, **changes) -> BenchPoint:
+    """``point`` with ``text`` as its ``passive_subtraction`` diagnostic and the other ``changes``."""
+    return replace(point, diagnostics={**(point.diagnostics or {}), "passive_subtraction": text}, **changes)
 
 
 def subtract_passive(points: list[BenchPoint], subtract: bool = True) -> list[BenchPoint]:
@@ -77,7 +78,7 @@ def subtract_passive(points: list[BenchPoint], subtract: bool = True) -> list[Be
             out.append(_noted(p, "none: no unactivated data at this length"))
             continue
         value, origin = found
-        out.append(replace(_noted(p, origin), force_n=p.total_force_n - value, passive_force_n=value))
+        out.append(_noted(p, origin, force_n=p.total_force_n - value, passive_force_n=value))
     return out
 
 
@@ -111,7 +112,7 @@ def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]
             out.append(_noted(p, text))
             continue
         value, origin = found
-        out.append(replace(_noted(p, origin), force_n=total - value, passive_force_n=value))
+        out.append(_noted(p, origin, force_n=total - value, passive_force_n=value))
     return out
 
 

@@ -55,35 +55,37 @@ class TrialData(Mapping):
         n = len(next(iter(self._columns.values()))) if self._columns else 0
         return f"TrialData({', '.join(self._columns)}; {n} samples at {self.rate_hz:g} Hz)"
 
-    def _once(self, key, compute):
-        if key not in self._memo:
-            self._memo[key] = compute()
-        return self._memo[key]
+    def _once(self, key: tuple, compute, *args):
+        """``compute(*args)``, computed on the first call with ``key`` only."""
+        value = self._memo.get(key)
+        if value is None:
+            value = self._memo[key] = compute(*args)
+        return value
 
     def smooth(self, name: str, span_s: float = SMOOTHING_S) -> np.ndarray:
         """:func:`.signals.smooth` of column ``name`` over ``span_s`` [s] (read-only)."""
-        return self._once(("smooth", name, span_s), lambda: _frozen(smooth(self[name], self.rate_hz, span_s)))
+        return self._once(("smooth", name, span_s), _frozen, smooth, self[name], self.rate_hz, span_s)
 
     def derivative(self, name: str, span_s: float = SMOOTHING_S) -> np.ndarray:
         """:func:`.signals.derivative` of column ``name`` over ``span_s`` [s] [unit/s] (read-only)."""
-        return self._once(("derivative", name, span_s),
-                          lambda: _frozen(derivative(self[name], self.rate_hz, span_s)))
+        return self._once(("derivative", name, span_s), _frozen, derivative, self[name], self.rate_hz, span_s)
 
     def shortening(self, span_s: float = SMOOTHING_S) -> np.ndarray:
         """Shortening velocity ``v = -dL/dt`` [m/s] of the length over ``span_s`` [s] (read-only)."""
-        return self._once(("shortening", span_s), lambda: _frozen(-self.derivative("length", span_s)))
+        return self._once(("shortening", span_s), _frozen, np.negative, self.derivative("length", span_s))
 
     def noise(self, name: str) -> float:
         """:func:`.signals.noise_level` of column ``name`` [its unit]."""
-        return self._once(("noise", name), lambda: noise_level(self[name]))
+        return self._once(("noise", name), noise_level, self[name])
 
     def head(self, stop: int) -> TrialData:
         """The trial's first ``stop`` samples (a new trial: its signals are computed afresh)."""
         return TrialData({c: a[:stop] for c, a in self._columns.items()}, self.rate_hz)
 
 
-def _frozen(values: np.ndarray) -> np.ndarray:
-    """``values`` made read-only, so that a rule cannot change what the others read."""
+def _frozen(compute, *args) -> np.ndarray:
+    """``compute(*args)`` made read-only, so that a rule cannot change what the others read."""
+    values = compute(*args)
     values.setflags(write=False)
     return values
 
