@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from actuator_design.work.extract.signals import drift, mean, median, percentiles, runs, std
+from actuator_design.work.extract.signals import drift, mean, median, percentiles, run_bounds, runs, std
 
 RATE_HZ = 1000.0
 
@@ -116,3 +116,11 @@ def test_runs_are_the_true_stretches(seed):
             start = None
     assert runs(mask) == want
     assert runs(np.zeros(0, bool)) == [] and runs(np.ones(5, bool)) == [(0, 5)]
+
+
+def test_run_bounds_are_the_runs_as_arrays():
+    mask = np.random.default_rng(11).random(300) < 0.4
+    starts, stops = run_bounds(mask)
+    assert starts.dtype == stops.dtype == np.intp and list(zip(starts.tolist(), stops.tolist())) == runs(mask)
+    assert all(mask[a:b].all() and (a == 0 or not mask[a - 1]) and (b == mask.size or not mask[b])
+               for a, b in runs(mask))

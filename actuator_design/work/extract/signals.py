@@ -133,17 +133,21 @@ def derivative(values: np.ndarray, rate_hz: float, span_s: float = SMOOTHING_S) 
     return savgol(values, w, 3, deriv=1, delta=1.0 / rate_hz)
 
 
-def runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """Contiguous runs of True as half-open index ranges ``[start, stop)``."""
+def run_bounds(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Starts and stops of the contiguous runs of True (half-open ``[start, stop)``), as index arrays."""
     m = np.asarray(mask, dtype=bool)
     if m.size == 0:
-        return []
-    edges = (np.flatnonzero(m[1:] != m[:-1]) + 1).tolist()
-    if m[0]:
-        edges.insert(0, 0)
-    if m[-1]:
-        edges.append(m.size)
-    return list(zip(edges[::2], edges[1::2]))
+        return np.zeros(0, np.intp), np.zeros(0, np.intp)
+    edges = np.flatnonzero(m[1:] != m[:-1]) + 1
+    if m[0] or m[-1]:
+        edges = np.concatenate(([0] if m[0] else [], edges, [m.size] if m[-1] else [])).astype(np.intp)
+    return edges[::2], edges[1::2]
+
+
+def runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Contiguous runs of True as half-open index ranges ``[start, stop)``."""
+    starts, stops = run_bounds(mask)
+    return list(zip(starts.tolist(), stops.tolist()))
 
 
 def drift(t: np.ndarray, values: np.ndarray) -> float:

@@ -20,7 +20,7 @@ import numpy as np
 
 from actuator_design.errors import ValidationError
 from actuator_design.work.extract.protocol import STIMULUS_KINDS, protocol_events
-from actuator_design.work.extract.signals import runs
+from actuator_design.work.extract.signals import run_bounds
 
 #: Pulses of the stim channel closer than this [s] belong to one stimulus train (a tetanus).
 STIM_MERGE_GAP_S = 0.1
@@ -166,12 +166,11 @@ def _from_windows(time, windows, trial_ids, source) -> list[Trial]:
 def _from_stim(time, stim) -> list[Trial]:
     """One trial per stimulus train: pulses of the stim channel (above half its peak) closer than
     ``STIM_MERGE_GAP_S`` from the end of one to the start of the next are one train."""
-    high = stim > 0.5 * float(np.max(stim))
-    pulses = np.array(runs(high), dtype=np.intp).reshape(-1, 2)
-    gaps = time[pulses[1:, 0]] - time[pulses[:-1, 1] - 1]
+    starts, stops = run_bounds(stim > 0.5 * float(np.max(stim)))
+    gaps = time[starts[1:]] - time[stops[:-1] - 1]
     first = np.concatenate(([0], np.flatnonzero(~(gaps <= STIM_MERGE_GAP_S)) + 1))
-    last = np.concatenate((first[1:] - 1, [len(pulses) - 1]))
-    merged = list(zip(pulses[first, 0].tolist(), pulses[last, 1].tolist()))
+    last = np.concatenate((first[1:] - 1, [len(starts) - 1]))
+    merged = list(zip(starts[first].tolist(), stops[last].tolist()))
     bounds = [0] + [(merged[k][1] + merged[k + 1][0]) // 2 for k in range(len(merged) - 1)] + [len(time)]
     return [Trial(f"stim {k + 1}", bounds[k], bounds[k + 1], a, b, "stim channel")
             for k, (a, b) in enumerate(merged)]
