@@ -33,7 +33,7 @@ def plateau_tolerance(level: float, sigma: float) -> float:
 
 def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_window_s: float, label: str,
                   source) -> tuple[int, int, dict]:
-    """Final steady run ``[i0, i1)`` of ``force`` and its diagnostics.
+    """Final steady run ``[i0, i1)`` of ``force`` and its diagnostics (band, sensor noise and drift [N]).
 
     Raises
     ------
@@ -62,15 +62,18 @@ def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_windo
         raise ValidationError(f"trial {label} never reaches a steady force: it drifts by {change:.3g} N over its "
                               f"{steady_s:.3g} s plateau (band ±{tol:.3g} N); check for creep or give --window "
                               "T0:T1", source=source)
-    return i0, i1, {"tolerance_n": tol, "sensor_noise_n": sigma}
+    return i0, i1, {"tolerance_n": tol, "sensor_noise_n": sigma, "force_drift_n": change}
 
 
 def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
-    """Noise, drift and length spread of a window."""
+    """Noise, drift and length spread of a window, with the ``extra`` diagnostics (a ``force_drift_n``
+    among them, from :func:`steady_window` over the same window, is not computed again)."""
     f = force[i0:i1]
     noise = std(f, ddof=1) if len(f) > 1 else 0.0
+    known = extra or {}
     out = {"window_duration_s": float(t[i1 - 1] - t[i0]) if i1 - i0 > 1 else 0.0, "n_samples": int(i1 - i0),
-           "force_noise_n": noise, "force_drift_n": drift(t[i0:i1], f),
+           "force_noise_n": noise,
+           "force_drift_n": known["force_drift_n"] if "force_drift_n" in known else drift(t[i0:i1], f),
            "force_sem_n": noise / math.sqrt(len(f)) if len(f) > 1 else 0.0,
            "length_spread_mm": float(np.ptp(length[i0:i1]) * 1e3)}
     if extra:

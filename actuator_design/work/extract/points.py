@@ -76,7 +76,7 @@ def _rate(meta: dict, time: np.ndarray, source) -> float:
     dt = dt[dt > 0]
     if not dt.size:
         raise ValidationError("cannot tell the sample rate (time does not advance)", source=source)
-    return float(1.0 / np.median(dt))
+    return 1.0 / median(dt)
 
 
 def classify(data, rate_hz: float) -> tuple[str, str]:
@@ -121,8 +121,8 @@ def _moving_kind(data: TrialData) -> tuple[str, str]:
     # "moving" is judged against the typical speed of the motion, not its peak: a release's recoil (the
     # series elasticity giving up force) is brief and much faster than the shortening that follows
     speed = np.abs(v)
-    typical = float(np.median(speed[speed > isotonic.MIN_VELOCITY_M_S])) if np.any(
-        speed > isotonic.MIN_VELOCITY_M_S) else float(np.max(speed))
+    fast = speed[speed > isotonic.MIN_VELOCITY_M_S]
+    typical = median(fast) if fast.size else float(np.max(speed))
     moving = speed > max(isotonic.MIN_VELOCITY_M_S, 0.2 * typical)
     vm, fm = v[moving], data.smooth("force")[moving]
     centre_v, centre_f = median(vm), median(fm)
