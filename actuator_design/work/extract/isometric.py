@@ -49,7 +49,7 @@ def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_windo
     fs = smooth(force, rate_hz)
     level = median(fs[-need:])
     tol = plateau_tolerance(level, sigma)
-    outside = np.flatnonzero(np.abs(fs - level) > tol)
+    outside = (np.abs(fs - level) > tol).nonzero()[0]
     i0 = int(outside[-1]) + 1 if outside.size else 0
     i1 = n
     steady_s = (i1 - i0) / rate_hz

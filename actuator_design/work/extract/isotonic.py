@@ -77,7 +77,7 @@ def release_index(v: np.ndarray, rate_hz: float, label: str, source, after: int 
 
 def shortening_phase(v: np.ndarray, r0: int, r1: int, rate_hz: float) -> tuple[int, int]:
     """``[s0, s1)``: the fast part of the release run ``[r0, r1)``, its biased end trimmed."""
-    fast = np.flatnonzero(v[r0:r1] >= FAST_FRACTION * float(np.max(v[r0:r1]))) + r0
+    fast = (v[r0:r1] >= FAST_FRACTION * float(v[r0:r1].max())).nonzero()[0] + r0
     s0, s1 = int(fast[0]), int(fast[-1]) + 1
     trim = savgol_window(len(v), rate_hz, SPAN_S) // 2
     return s0, max(s1 - trim, s0 + min(5, s1 - s0))
@@ -108,7 +108,7 @@ def hold_window(t, force, length, r0: int, rate_hz: float) -> tuple[int, int]:
     v = -derivative(length[:h1], rate_hz, SPAN_S) if h1 >= 5 else np.zeros(h1)
     spread = 1.4826 * median(np.abs(v - median(v))) if h1 else 0.0   # robust: the hold is most of it
     still = (np.abs(fs - level) <= tol) & (np.abs(v) <= max(MIN_VELOCITY_M_S, 5.0 * spread))
-    moved = np.flatnonzero(~still[:h1])
+    moved = (~still[:h1]).nonzero()[0]
     h0 = int(moved[-1]) + 1 if moved.size else 0
     return max(h0, h1 - int(HOLD_S * rate_hz), 0) if h1 - h0 >= 3 else max(h1 - 3, 0), h1
 

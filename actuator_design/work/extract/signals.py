@@ -138,7 +138,7 @@ def run_bounds(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     m = np.asarray(mask, dtype=bool)
     if m.size == 0:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
-    edges = np.flatnonzero(m[1:] != m[:-1]) + 1
+    edges = (m[1:] != m[:-1]).nonzero()[0] + 1
     if m[0] or m[-1]:
         edges = np.concatenate(([0] if m[0] else [], edges, [m.size] if m[-1] else [])).astype(np.intp)
     return edges[::2], edges[1::2]
