@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from actuator_design.work.extract.signals import derivative, noise_level, runs
+from actuator_design.work.extract.signals import derivative, noise_level, run_bounds
 
 #: Slowest motion taken as a stroke [m/s].
 MIN_VELOCITY_M_S = 1e-3
@@ -57,9 +57,10 @@ def strokes(length: np.ndarray, rate_hz: float, velocity: np.ndarray | None = No
     found: list[Stroke] = []
     for sign, fastest in ((1, float(v.max())), (-1, -float(v.min()))):
         threshold = max(MIN_VELOCITY_M_S, 5.0 * sigma, STROKE_FRACTION * fastest)
-        for a, b in runs(v > threshold if sign > 0 else v < -threshold):
-            if b - a >= need:
-                found.append(Stroke(a, b, sign, float(np.max(np.abs(v[a:b])))))
+        starts, stops = run_bounds(v > threshold if sign > 0 else v < -threshold)
+        long = stops - starts >= need
+        for a, b in zip(starts[long].tolist(), stops[long].tolist()):   # |v| is sign * v in a stroke
+            found.append(Stroke(a, b, sign, float(v[a:b].max()) if sign > 0 else -float(v[a:b].min())))
     found.sort(key=lambda s: s.start)
     merged: list[Stroke] = []
     for s in found:
