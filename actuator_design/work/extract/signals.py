@@ -38,8 +38,8 @@ def median(values) -> float:
 
 
 def mean(values) -> float:
-    """The mean of a 1-D float array, as :func:`numpy.mean` gives it: numpy's (pairwise) sum over the
-    count (NaN, with numpy's warning, when empty)."""
+    """The mean of a 1-D array, as :func:`numpy.mean` gives it: numpy's (pairwise) sum over the count
+    (of a mask: the share of True; NaN, with numpy's warning, when empty)."""
     a = np.asarray(values, dtype=float)
     if a.size == 0:
         return float(np.mean(a))
