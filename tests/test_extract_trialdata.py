@@ -82,6 +82,17 @@ def test_table_columns_of_a_mixed_table_keep_trial_ids_whole():
     assert [tr.trial for tr in find_trials(table)] == [3, 4]
 
 
+@pytest.mark.parametrize("dtype", ["Float64", "double[pyarrow]"])
+def test_table_columns_of_nullable_columns_are_pandas_conversions(dtype):
+    t, length, force, stim = tetanus_signals()
+    table = pd.DataFrame({"time": t, "length": length, "force": force, "stim": stim}).astype(dtype)
+    table.loc[40, "force"] = None                                       # a dropped sample
+    columns = table_columns(table)
+    for name in ("time", "length", "force"):
+        assert np.array_equal(columns[name], table[name].to_numpy(dtype=float), equal_nan=True)
+    assert np.isnan(columns["force"][40]) and np.array_equal(columns["force"][41:], force[41:])
+
+
 def _merged_trains(time, stim):
     """Stimulus trains by a plain walk over the pulses (the independent reference)."""
     high = stim > 0.5 * stim.max()

@@ -200,8 +200,9 @@ def table_columns(table) -> dict:
 
     pandas deep-copies a frame's ``attrs`` into every column it hands out, and builds a Series for
     each; for a rig recording's metadata (header, calibration, mapping) that costs more than the
-    extraction's arithmetic on the column, so the values are taken once, as one array, and the
-    ``trial`` ids (which keep their integer type) from a view of the table without its ``attrs``.
+    extraction's arithmetic on the column, so a numeric table's values are taken once, as one array;
+    the ``trial`` ids (which keep their integer type), and every column of a table with text,
+    nullable or mixed columns (which pandas converts one by one), from a view without its ``attrs``.
 
     Returns
     -------
@@ -213,11 +214,15 @@ def table_columns(table) -> dict:
 
     names = list(table.columns)
     values = table.to_numpy()
-    columns = {c: np.asarray(values[:, names.index(c)], dtype=float) for c in FLOAT_COLUMNS if c in names}
-    if "stim" in names:
-        columns["stim"] = values[:, names.index("stim")]
+    view = pd.DataFrame(table, copy=False) if values.dtype == object or "trial" in names else None
+    if values.dtype == object:          # text, nullable or mixed columns: pandas converts each one
+        columns = {c: view[c].to_numpy(dtype=float) for c in FLOAT_COLUMNS if c in names}
+        columns.update({c: view[c].to_numpy() for c in ("stim",) if c in names})
+    else:
+        columns = {c: np.asarray(values[:, names.index(c)], dtype=float) for c in FLOAT_COLUMNS if c in names}
+        columns.update({c: values[:, names.index(c)] for c in ("stim",) if c in names})
     if "trial" in names:
-        columns["trial"] = pd.DataFrame(table, copy=False)["trial"].to_numpy()
+        columns["trial"] = view["trial"].to_numpy()
     return columns
 
 
