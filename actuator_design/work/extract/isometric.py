@@ -12,11 +12,13 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import math
+
 import numpy as np
 
 from actuator_design.domain.points import BenchPoint
 from actuator_design.errors import ValidationError
-from actuator_design.work.extract.signals import drift, median, noise_level, smooth
+from actuator_design.work.extract.signals import drift, mean, median, noise_level, smooth, std
 
 #: Shortest steady plateau accepted [s].
 MIN_WINDOW_S = 0.2
@@ -31,7 +33,7 @@ def plateau_tolerance(level: float, sigma: float) -> float:
 
 def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_window_s: float, label: str,
                   source) -> tuple[int, int, dict]:
-    """Final steady run ``[i0, i1)`` of ``force`` and its diagnostics.
+    """Final steady run ``[i0, i1)`` of ``force`` and its diagnostics (band, sensor noise and drift [N]).
 
     Raises
     ------
@@ -47,7 +49,7 @@ def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_windo
     fs = smooth(force, rate_hz)
     level = median(fs[-need:])
     tol = plateau_tolerance(level, sigma)
-    outside = np.flatnonzero(np.abs(fs - level) > tol)
+    outside = (np.abs(fs - level) > tol).nonzero()[0]
     i0 = int(outside[-1]) + 1 if outside.size else 0
     i1 = n
     steady_s = (i1 - i0) / rate_hz
@@ -60,16 +62,19 @@ def steady_window(t: np.ndarray, force: np.ndarray, rate_hz: float, *, min_windo
         raise ValidationError(f"trial {label} never reaches a steady force: it drifts by {change:.3g} N over its "
                               f"{steady_s:.3g} s plateau (band ±{tol:.3g} N); check for creep or give --window "
                               "T0:T1", source=source)
-    return i0, i1, {"tolerance_n": tol, "sensor_noise_n": sigma}
+    return i0, i1, {"tolerance_n": tol, "sensor_noise_n": sigma, "force_drift_n": change}
 
 
 def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
-    """Noise, drift and length spread of a window."""
+    """Noise, drift and length spread of a window, with the ``extra`` diagnostics (a ``force_drift_n``
+    among them, from :func:`steady_window` over the same window, is not computed again)."""
     f = force[i0:i1]
+    noise = std(f, ddof=1) if len(f) > 1 else 0.0
+    known = extra or {}
     out = {"window_duration_s": float(t[i1 - 1] - t[i0]) if i1 - i0 > 1 else 0.0, "n_samples": int(i1 - i0),
-           "force_noise_n": float(np.std(f, ddof=1)) if len(f) > 1 else 0.0,
-           "force_drift_n": drift(t[i0:i1], f),
-           "force_sem_n": float(np.std(f, ddof=1) / np.sqrt(len(f))) if len(f) > 1 else 0.0,
+           "force_noise_n": noise,
+           "force_drift_n": known["force_drift_n"] if "force_drift_n" in known else drift(t[i0:i1], f),
+           "force_sem_n": noise / math.sqrt(len(f)) if len(f) > 1 else 0.0,
            "length_spread_mm": float(np.ptp(length[i0:i1]) * 1e3)}
     if extra:
         out.update(extra)
@@ -79,9 +84,9 @@ def window_diagnostics(t, force, length, i0, i1, extra=None) -> dict:
 def _window_warnings(t, force, i0, i1) -> tuple[dict, list[str]]:
     """Tolerance and warnings of an explicit window: noise or drift beyond the plateau band."""
     sigma = noise_level(force[i0:i1])
-    level = float(np.mean(force[i0:i1]))
+    level = mean(force[i0:i1])
     tol = plateau_tolerance(level, sigma)
-    spread = float(np.std(force[i0:i1], ddof=1)) if i1 - i0 > 1 else 0.0
+    spread = std(force[i0:i1], ddof=1) if i1 - i0 > 1 else 0.0
     change = drift(t[i0:i1], force[i0:i1])
     warnings = []
     if abs(change) > tol or spread > tol:
@@ -91,13 +96,14 @@ def _window_warnings(t, force, i0, i1) -> tuple[dict, list[str]]:
     return {"tolerance_n": tol, "sensor_noise_n": sigma}, warnings
 
 
-def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activation_unit=None,
-                      min_window_s: float = MIN_WINDOW_S, baseline_n: float | None = None) -> BenchPoint:
+def extract_isometric(data, trial, rate_hz: float, *, source: str, activation_unit=None,
+                      min_window_s: float = MIN_WINDOW_S, baseline_n: float | None = None,
+                      evidence: str = "") -> BenchPoint:
     """One isometric point from one hold or explicit window (role decided later by :func:`assign_roles`).
 
     Parameters
     ----------
-    data : dict of numpy.ndarray
+    data : dict of numpy.ndarray or TrialData
         The trial's tidy columns (``time``, ``length``, ``force``, optional ``activation``).
     trial : Trial
     rate_hz : float
@@ -107,6 +113,8 @@ def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activat
         Shortest plateau of a detected (not explicit) window [s].
     baseline_n : float, optional
         Pre-stimulus force [N] of the stimulated trial an explicit window lies in; subtracted later.
+    evidence : str
+        How the protocol was decided, kept on the point.
 
     Returns
     -------
@@ -130,13 +138,13 @@ def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activat
         i0, i1, extra = steady_window(t[a:b], force[a:b], rate_hz, min_window_s=min_window_s, label=label,
                                       source=source)
         i0, i1 = i0 + a, i1 + a
-    mean_length = float(np.mean(length[i0:i1]))
+    mean_length = mean(length[i0:i1])
     spread = float(np.ptp(smooth(length[i0:i1], rate_hz)))
     if not trial.explicit and spread > ISOMETRIC_LENGTH_FRACTION * abs(mean_length):
         raise ValidationError(f"trial {label} is not isometric: length changes by {spread * 1e3:.3g} mm over its "
                               "plateau; choose --protocol isotonic or isovelocity", source=source)
-    total = float(np.mean(force[i0:i1]))
-    activation = float(np.mean(data["activation"][i0:i1])) if "activation" in data else None
+    total = mean(force[i0:i1])
+    activation = mean(data["activation"][i0:i1]) if "activation" in data else None
     diagnostics = window_diagnostics(t, force, length, i0, i1, extra)
     if baseline_n is not None:
         diagnostics["baseline_force_n"] = baseline_n
@@ -144,7 +152,7 @@ def extract_isometric(data: dict, trial, rate_hz: float, *, source: str, activat
                       window_s=(float(t[i0]), float(t[i1 - 1])), length_m=mean_length, force_n=total,
                       velocity_m_s=0.0, activation=activation, activation_unit=activation_unit,
                       total_force_n=total, passive_force_n=None, detection=trial.description,
-                      diagnostics=diagnostics, warnings=tuple(warnings))
+                      diagnostics=diagnostics, warnings=tuple(warnings), evidence=evidence)
 
 
 def assign_roles(points: list[BenchPoint], passive_fraction: float) -> list[BenchPoint]:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from actuator_design.work.extract.signals import derivative, noise_level, runs
+from actuator_design.work.extract.signals import derivative, noise_level, run_bounds
 
 #: Slowest motion taken as a stroke [m/s].
 MIN_VELOCITY_M_S = 1e-3
@@ -46,19 +46,21 @@ class Stroke:
     peak_m_s: float
 
 
-def strokes(length: np.ndarray, rate_hz: float) -> list[Stroke]:
-    """The strokes of a length signal [m] sampled at ``rate_hz`` (rules in the module doc)."""
+def strokes(length: np.ndarray, rate_hz: float, velocity: np.ndarray | None = None) -> list[Stroke]:
+    """The strokes of a length signal [m] sampled at ``rate_hz`` (rules in the module doc);
+    ``velocity``: its shortening velocity ``-dL/dt`` over ``SPAN_S`` [m/s] when already computed."""
     if len(length) < 7:
         return []
-    v = -derivative(length, rate_hz, SPAN_S)
+    v = -derivative(length, rate_hz, SPAN_S) if velocity is None else velocity
     sigma = noise_level(v)
     need = max(3, int(MIN_STROKE_S * rate_hz))
     found: list[Stroke] = []
-    for sign in (1, -1):
-        threshold = max(MIN_VELOCITY_M_S, 5.0 * sigma, STROKE_FRACTION * float(np.max(sign * v)))
-        for a, b in runs(sign * v > threshold):
-            if b - a >= need:
-                found.append(Stroke(a, b, sign, float(np.max(np.abs(v[a:b])))))
+    for sign, fastest in ((1, float(v.max())), (-1, -float(v.min()))):
+        threshold = max(MIN_VELOCITY_M_S, 5.0 * sigma, STROKE_FRACTION * fastest)
+        starts, stops = run_bounds(v > threshold if sign > 0 else v < -threshold)
+        long = stops - starts >= need
+        for a, b in zip(starts[long].tolist(), stops[long].tolist()):   # |v| is sign * v in a stroke
+            found.append(Stroke(a, b, sign, float(v[a:b].max()) if sign > 0 else -float(v[a:b].min())))
     found.sort(key=lambda s: s.start)
     merged: list[Stroke] = []
     for s in found:

@@ -20,7 +20,7 @@ import numpy as np
 
 from actuator_design.errors import ValidationError
 from actuator_design.work.extract.protocol import STIMULUS_KINDS, protocol_events
-from actuator_design.work.extract.signals import runs
+from actuator_design.work.extract.signals import run_bounds
 
 #: Pulses of the stim channel closer than this [s] belong to one stimulus train (a tetanus).
 STIM_MERGE_GAP_S = 0.1
@@ -164,14 +164,13 @@ def _from_windows(time, windows, trial_ids, source) -> list[Trial]:
 
 
 def _from_stim(time, stim) -> list[Trial]:
-    high = stim > 0.5 * float(np.max(stim))
-    pulses = runs(high)
-    merged: list[list[int]] = []
-    for a, b in pulses:
-        if merged and time[a] - time[merged[-1][1] - 1] <= STIM_MERGE_GAP_S:
-            merged[-1][1] = b
-        else:
-            merged.append([a, b])
+    """One trial per stimulus train: pulses of the stim channel (above half its peak) closer than
+    ``STIM_MERGE_GAP_S`` from the end of one to the start of the next are one train."""
+    starts, stops = run_bounds(stim > 0.5 * float(np.max(stim)))
+    gaps = time[starts[1:]] - time[stops[:-1] - 1]
+    first = np.concatenate(([0], np.flatnonzero(~(gaps <= STIM_MERGE_GAP_S)) + 1))
+    last = np.concatenate((first[1:] - 1, [len(starts) - 1]))
+    merged = list(zip(starts[first].tolist(), stops[last].tolist()))
     bounds = [0] + [(merged[k][1] + merged[k + 1][0]) // 2 for k in range(len(merged) - 1)] + [len(time)]
     return [Trial(f"stim {k + 1}", bounds[k], bounds[k + 1], a, b, "stim channel")
             for k, (a, b) in enumerate(merged)]
@@ -192,16 +191,39 @@ def _from_protocol(time, steps, source) -> list[Trial]:
     return trials
 
 
-def column_view(table):
-    """``table`` without its ``attrs``, sharing its columns (no copy).
+#: The columns extraction reads as float arrays (the rest, ``trial`` and ``stim``, keep their dtype).
+FLOAT_COLUMNS = ("time", "length", "force", "activation")
 
-    pandas deep-copies a frame's ``attrs`` into every column it hands out; for a rig recording's
-    metadata (header, calibration, mapping) that costs more than the extraction's arithmetic on the
-    column, so the extraction reads its columns from this view and its metadata once.
+
+def table_columns(table) -> dict:
+    """The columns of a tidy table that trials and extraction read, as numpy arrays, taken once.
+
+    pandas deep-copies a frame's ``attrs`` into every column it hands out, and builds a Series for
+    each; for a rig recording's metadata (header, calibration, mapping) that costs more than the
+    extraction's arithmetic on the column, so a numeric table's values are taken once, as one array;
+    the ``trial`` ids (which keep their integer type), and every column of a table with text,
+    nullable or mixed columns (which pandas converts one by one), from a view without its ``attrs``.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``time``, ``length``, ``force``, ``activation`` (float) and ``trial``, ``stim`` (as stored), those
+        the table has.
     """
     import pandas as pd
 
-    return pd.DataFrame(table, copy=False)
+    names = list(table.columns)
+    values = table.to_numpy()
+    view = pd.DataFrame(table, copy=False) if values.dtype == object or "trial" in names else None
+    if values.dtype == object:          # text, nullable or mixed columns: pandas converts each one
+        columns = {c: view[c].to_numpy(dtype=float) for c in FLOAT_COLUMNS if c in names}
+        columns.update({c: view[c].to_numpy() for c in ("stim",) if c in names})
+    else:
+        columns = {c: np.asarray(values[:, names.index(c)], dtype=float) for c in FLOAT_COLUMNS if c in names}
+        columns.update({c: values[:, names.index(c)] for c in ("stim",) if c in names})
+    if "trial" in names:
+        columns["trial"] = view["trial"].to_numpy()
+    return columns
 
 
 def find_trials(table, *, windows=None, source=None) -> list[Trial]:
@@ -227,13 +249,22 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
         No time column; a window outside the data or spanning two trials; nothing to find trials
         from (no trial ids, no stimulus in the protocol, no stim channel, no window).
     """
+    require_time(table, source)
+    return trials_of(table_columns(table), table.attrs.get("actuator_design") or {}, windows=windows, source=source)
+
+
+def require_time(table, source) -> None:
+    """Refuse (ValidationError) a table without a ``time`` column, naming ``source``."""
     if "time" not in table:
         raise ValidationError("the table has no time column; trials and windows need time (give a sample "
                               "rate in a rig profile)", source=source)
-    meta = table.attrs.get("actuator_design") or {}
-    table = column_view(table)
-    time = table["time"].to_numpy(dtype=float)
-    trial_ids = table["trial"].to_numpy() if "trial" in table else None
+
+
+def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[Trial]:
+    """:func:`find_trials` on the columns of :func:`table_columns` (``time`` among them) and the
+    table's metadata ``meta``."""
+    time = columns["time"]
+    trial_ids = columns.get("trial")
     if windows:
         parsed = [parse_window(w) if isinstance(w, str) else (float(w[0]), float(w[1])) for w in windows]
         if trial_ids is None and np.any(np.diff(time) <= 0):  # pragma: no cover - read_bench refuses it
@@ -248,8 +279,8 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
     steps = _protocol_trials(protocol_events(meta.get("protocol")))
     if steps:
         return _from_protocol(time, steps, source)
-    if "stim" in table and float(np.max(table["stim"].to_numpy())) > 0:
-        return _from_stim(time, table["stim"].to_numpy(dtype=float))
+    if "stim" in columns and float(np.max(columns["stim"])) > 0:
+        return _from_stim(time, np.asarray(columns["stim"], dtype=float))
     raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step and "
                           "there is no stim channel (or it never fires); map the stim channel with --map "
                           "stim=<channel> or give --window T0:T1", source=source)
