@@ -30,7 +30,7 @@ import numpy as np
 
 from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, SkippedTrial
 from actuator_design.errors import UsageError, ValidationError
-from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, stimulated
+from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, pressure_steps, stimulated
 from actuator_design.work.extract.protocol import metadata_protocol
 from actuator_design.work.extract.signals import derivative, median, smooth
 from actuator_design.work.extract.trials import column_view, find_trials
@@ -184,6 +184,8 @@ def _one_point(kind, evidence, data, trial, rate, table, settings, source, unit,
         if trial.explicit and context is not None and context.active_start - context.start >= 5 \
                 and trial.start >= context.active_start and context.detection != "trial column":
             baseline = float(np.median(table["force"].to_numpy(dtype=float)[context.start:context.active_start]))
+        elif trial.detection == pressure_steps.DETECTION and trial.active_start - trial.start >= 5:
+            baseline = median(data["force"][:trial.active_start - trial.start])     # vented, at the same length
         point = isometric.extract_isometric(data, trial, rate, source=source, activation_unit=unit,
                                             min_window_s=settings.min_plateau_s, baseline_n=baseline)
     elif kind == "isotonic":

@@ -1,5 +1,6 @@
-"""Find the trials of a tidy bench table: explicit windows, ``trial`` ids, the Aurora protocol array, or
-the stim channel, in that order of precedence.
+"""Find the trials of a tidy bench table: explicit windows, ``trial`` ids, the Aurora protocol array,
+the stim channel, or the steps of a pressure activation (:mod:`.pressure_steps`), in that order of
+precedence.
 
 A :class:`Trial` is a contiguous slice of the table plus the *active segment* inside it: the interval
 over which the muscle is driven (the whole trial for ``trial`` ids and explicit windows; the stimulus
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from actuator_design.errors import ValidationError
+from actuator_design.work.extract import pressure_steps
 from actuator_design.work.extract.protocol import STIMULUS_KINDS, protocol_events
 from actuator_design.work.extract.signals import runs
 
@@ -39,7 +41,8 @@ class Trial:
     active_start, active_stop : int
         Row range over which the muscle is driven (inside ``[start, stop)``).
     detection : str
-        ``"trial column"``, ``"protocol array"``, ``"stim channel"`` or ``"explicit window"``.
+        ``"trial column"``, ``"protocol array"``, ``"stim channel"``, ``"pressure steps"`` or
+        ``"explicit window"``.
     action : str or None
         Protocol action (``"Stimulus-Tetanus"``) when found from the protocol array.
     explicit : bool
@@ -248,8 +251,26 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
     steps = _protocol_trials(protocol_events(meta.get("protocol")))
     if steps:
         return _from_protocol(time, steps, source)
+    if "stim" in table and pressure_steps.is_pressure_unit((meta.get("units") or {}).get("stim")):
+        raise ValidationError(f"the stim channel is a pressure ({meta['units']['stim']}): map that channel as the "
+                              "activation (--map activation=<channel>), not as stim; its pressure steps are then "
+                              "found as trials", source=source)
     if "stim" in table and float(np.max(table["stim"].to_numpy())) > 0:
         return _from_stim(time, table["stim"].to_numpy(dtype=float))
-    raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step and "
-                          "there is no stim channel (or it never fires); map the stim channel with --map "
-                          "stim=<channel> or give --window T0:T1", source=source)
+    if "activation" in table and meta.get("activation_unit") == "Pa":
+        found = _from_pressure(table, time, meta)
+        if found:
+            return found
+    raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step, "
+                          "there is no stim channel (or it never fires) and no pressure column that steps; "
+                          "map the stim channel with --map stim=<channel>, the pressure with --map "
+                          "activation=<channel>, or give --window T0:T1", source=source)
+
+
+def _from_pressure(table, time, meta) -> list[Trial]:
+    """Trials of a pneumatic recording: one per pressure step (:mod:`.pressure_steps`)."""
+    rate = meta.get("sample_rate_hz") or (1.0 / float(np.median(np.diff(time))) if len(time) > 1 else 1.0)
+    length = table["length"].to_numpy(dtype=float) if "length" in table else None
+    found = pressure_steps.pressure_steps(table["activation"].to_numpy(dtype=float), length, float(rate))
+    return [Trial(f"pressure {k + 1}", start, stop, a, b, pressure_steps.DETECTION, evidence=evidence)
+            for k, (start, stop, a, b, evidence) in enumerate(found)]
