@@ -30,7 +30,7 @@ import numpy as np
 
 from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, SkippedTrial
 from actuator_design.errors import UsageError, ValidationError
-from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, pressure_steps, stimulated
+from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, pressure_steps, release_or_ramp, stimulated
 from actuator_design.work.extract.protocol import metadata_protocol
 from actuator_design.work.extract.signals import derivative, median, smooth
 from actuator_design.work.extract.trials import column_view, find_trials
@@ -108,7 +108,11 @@ def _held_or_looping(data: dict, rate_hz: float) -> tuple[str | None, str | None
 
 def _moving_kind(data: dict, rate_hz: float) -> tuple[str, str]:
     """The last rule of :func:`classify`: a moving trial's ramp (constant velocity) or release
-    (constant force), and the evidence."""
+    (constant force), and the evidence: what its main stroke holds constant
+    (:mod:`.release_or_ramp`), else the shares of its moving samples."""
+    found = release_or_ramp.moving_kind(data, rate_hz)
+    if found is not None:
+        return found
     v = -derivative(data["length"], rate_hz)
     # "moving" is judged against the typical speed of the motion, not its peak: a release's recoil (the
     # series elasticity giving up force) is brief and much faster than the shortening that follows
