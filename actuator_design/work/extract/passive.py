@@ -5,7 +5,8 @@ The active force of a point is its total force minus the passive force at the sa
 
 1. unactivated isometric holds (0 kPa, ``role == "passive"``) at the same length, or interpolated
    linearly between the nearest passive lengths inside their range (never extrapolated);
-2. for a stimulated trial (twitch, tetanus), the unstimulated baseline before the stimulus
+2. for a stimulated trial (twitch, tetanus), the unstimulated baseline before the stimulus, and for
+   a pressure step (:mod:`.pressure_steps`) the vented baseline before it at the same length
    (``diagnostics["baseline_force_n"]``).
 
 Isometric holds are passive-subtracted recording by recording (:func:`subtract_passive`); isotonic
@@ -22,6 +23,7 @@ from dataclasses import replace
 import numpy as np
 
 from actuator_design.domain.points import BenchPoint
+from actuator_design.work.extract.pressure_steps import DETECTION
 
 #: Two isometric points share a length within max(this, 0.2 % of the length) [m].
 SAME_LENGTH_M = 2.5e-4
@@ -72,7 +74,8 @@ def subtract_passive(points: list[BenchPoint], subtract: bool = True) -> list[Be
             continue
         found = passive_at(p.length_m, passive)
         if found is None and "baseline_force_n" in p.diagnostics:
-            found = (p.diagnostics["baseline_force_n"], "unstimulated baseline before the stimulus")
+            found = (p.diagnostics["baseline_force_n"], "vented baseline before the pressure step"
+                     if p.detection.startswith(DETECTION) else "unstimulated baseline before the stimulus")
         if found is None:
             out.append(_noted(p, "none: no unactivated data at this length"))
             continue
@@ -81,13 +84,22 @@ def subtract_passive(points: list[BenchPoint], subtract: bool = True) -> list[Be
     return out
 
 
+def _vented_baselines(points) -> list[BenchPoint]:
+    """The vented baselines of pressure-step holds (:mod:`.pressure_steps`) as unactivated holds at
+    their lengths: a pneumatic recording without a trial column has its 0 kPa holds there."""
+    return [replace(p, trial=f"{p.trial} (vented baseline)", role="passive", total_force_n=p.diagnostics["baseline_force_n"])
+            for p in points if p.protocol == "isometric" and p.role == "active" and p.detection.startswith(DETECTION)
+            and "baseline_force_n" in p.diagnostics]
+
+
 def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]:
     """Isotonic releases of a run with the passive force at each release's length subtracted.
 
     Parameters
     ----------
     points : sequence of BenchPoint
-        All points of the run (every file): the passive holds among them give the passive force.
+        All points of the run (every file): the passive holds among them give the passive force, and
+        the vented baselines of pressure steps where no hold is at that length.
     subtract : bool
         False keeps total force (noted on each release).
 
@@ -97,7 +109,7 @@ def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]
         The points in order; each active isotonic point has ``total_force_n`` (the measured force),
         ``passive_force_n`` (None when no hold covers its length) and ``passive_subtraction`` set.
     """
-    passive = [p for p in points if p.role == "passive" and p.protocol == "isometric"]
+    passive = [p for p in points if p.role == "passive" and p.protocol == "isometric"] + _vented_baselines(points)
     out = []
     for p in points:
         if p.protocol != "isotonic" or p.role != "active":
