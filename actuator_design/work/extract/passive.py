@@ -7,7 +7,8 @@ The active force of a point is its total force minus the passive force at the sa
    linearly between the nearest passive lengths inside their range (never extrapolated);
 2. for a stimulated trial (twitch, tetanus), the unstimulated baseline before the stimulus, and for
    a pressure step (:mod:`.pressure_steps`) the vented baseline before it at the same length
-   (``diagnostics["baseline_force_n"]``).
+   (``diagnostics["baseline_force_n"]``), or for a staircase level, which has none, those of the
+   other steps at its length.
 
 Isometric holds are passive-subtracted recording by recording (:func:`subtract_passive`); isotonic
 releases, often recorded in another file than the holds, are passive-subtracted against the holds
@@ -58,12 +59,14 @@ def _noted(point: BenchPoint, text: str) -> BenchPoint:
 
 
 def subtract_passive(points: list[BenchPoint], subtract: bool = True) -> list[BenchPoint]:
-    """Active isometric force = total - passive (passive holds first, else the pre-stimulus baseline).
+    """Active isometric force = total - passive (passive holds first, else the pre-stimulus baseline,
+    else the vented baselines of the recording's other pressure steps, as for a staircase level).
 
     Points with no passive information keep their total force, with ``passive_force_n`` None and a
     diagnostics note; nothing is extrapolated. ``subtract=False`` keeps every total force (noted).
     """
     passive = [p for p in points if p.role == "passive"]
+    vented = _vented_baselines(points)
     out = []
     for p in points:
         if p.role != "active":
@@ -76,6 +79,8 @@ def subtract_passive(points: list[BenchPoint], subtract: bool = True) -> list[Be
         if found is None and "baseline_force_n" in p.diagnostics:
             found = (p.diagnostics["baseline_force_n"], "vented baseline before the pressure step"
                      if p.detection.startswith(DETECTION) else "unstimulated baseline before the stimulus")
+        if found is None:
+            found = passive_at(p.length_m, vented)
         if found is None:
             out.append(_noted(p, "none: no unactivated data at this length"))
             continue

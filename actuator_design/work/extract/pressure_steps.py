@@ -13,12 +13,14 @@ level with ripple (and often an overshoot after the fill), then the valve vents.
   until it falls below half that rise (hysteresis, so ripple about any held level never splits a
   step); dips shorter than ``MIN_VENT_S`` are joined, runs shorter than ``MIN_STEP_S`` dropped. One
   threshold serves steps of 50 kPa and of 600 kPa in one file.
+- **Held levels**: a level is held where the pressure's ``LEVEL_S`` moving mean changes by less
+  than the rise over ``LEVEL_S``; held runs whose levels differ by less than the rise are one level.
+  A step's active segment ends where its last held level ends: the vent that follows (the force
+  falling as the chamber exhausts) is not driven.
 - **Staircase** (the level changes without venting): each held level is its own trial, as rigs
   measure a McKibben's isometric force against pressure by stepping the regulator and reading the
-  force once it has settled at each level (Chou & Hannaford 1996; Tondu & Lopez 2000). A level is
-  held where the pressure's ``LEVEL_S`` moving mean changes by less than the rise over ``LEVEL_S``;
-  held runs whose levels differ by less than the rise are one level. A later level has no vented
-  baseline: its trial starts where the previous level ends.
+  force once it has settled at each level (Chou & Hannaford 1996; Tondu & Lopez 2000). A later level
+  has no vented baseline: its trial starts where the previous level ends.
 - **Releases under a held pressure** (a quick-release series with the supply left on): the step
   is split after each *reset*, a lengthening run (the smoothed lengthening velocity above
   ``max(MIN_VELOCITY_M_S, 5 sigma_v)``, as in :mod:`.motion`) that lengthens the muscle by more than
@@ -98,8 +100,9 @@ def _pressurized(raw, ps, baseline, rise, rate_hz) -> list[tuple[int, int]]:
     return [(a, b) for a, b in out if b - a >= MIN_STEP_S * rate_hz]
 
 
-def _staircase(pressure, a: int, b: int, rise: float, rate_hz: float) -> list[int]:
-    """Starts of the held levels after the first inside the step ``[a, b)`` (empty: one level)."""
+def _held_levels(pressure, a: int, b: int, rise: float, rate_hz: float) -> list[tuple[int, int, float]]:
+    """Held levels ``(start, stop, level [Pa])`` inside the step ``[a, b)``, in time order; held runs
+    whose levels differ by less than ``rise`` are one level (module doc)."""
     w = max(int(LEVEL_S * rate_hz), 3)
     if b - a < 3 * w:
         return []
@@ -107,13 +110,16 @@ def _staircase(pressure, a: int, b: int, rise: float, rate_hz: float) -> list[in
     h = w // 2
     change = np.full(b - a, np.inf)
     change[h:-h] = np.abs(mean[2 * h:] - mean[:-2 * h])
-    held = [(s, e, median(pressure[a + s:a + e])) for s, e in runs(change <= rise) if e - s >= w]
-    cuts, level = [], None
-    for s, e, value in held:
-        if level is not None and abs(value - level[1]) > rise:
-            cuts.append(a + level[0])
-        level = (e, value) if level is None or abs(value - level[1]) > rise else (e, level[1])
-    return cuts
+    levels: list[tuple[int, int, float]] = []
+    for s, e in runs(change <= rise):
+        if e - s < w:
+            continue
+        value = median(pressure[a + s:a + e])
+        if levels and abs(value - levels[-1][2]) <= rise:
+            levels[-1] = (levels[-1][0], a + e, levels[-1][2])
+        else:
+            levels.append((a + s, a + e, value))
+    return levels
 
 
 def _releases(length, a: int, b: int, rate_hz: float) -> list[int]:
@@ -150,12 +156,15 @@ def _same_length(length, i: int, lo: int, hi: int, step: int) -> int:
 
 def _pieces(pressure, length, steps, rise, rate_hz) -> list[tuple[int, int, str]]:
     """Each step as its trials' active segments ``(a, b, kind)``, ``kind`` ``"step"`` (vented before
-    it), ``"staircase level"`` or ``"release under a held pressure"`` (module doc)."""
+    it), ``"staircase level"`` or ``"release under a held pressure"`` (module doc). The last segment
+    of a step ends with its last held level (the vent that follows is not driven)."""
     out = []
     for a, b in steps:
-        levels = set(_staircase(pressure, a, b, rise, rate_hz))
-        cuts = sorted(c for c in levels | set(_releases(length, a, b, rate_hz)) if a < c < b)
-        kinds = ["step"] + ["staircase level" if c in levels else "release under a held pressure" for c in cuts]
+        levels = _held_levels(pressure, a, b, rise, rate_hz)
+        b = levels[-1][1] if levels else b
+        stairs = {first[1] for first in levels[:-1]}
+        cuts = sorted(c for c in stairs | set(_releases(length, a, b, rate_hz)) if a < c < b)
+        kinds = ["step"] + ["staircase level" if c in stairs else "release under a held pressure" for c in cuts]
         edges = [a] + cuts + [b]
         out += [(s, e, kind) for s, e, kind in zip(edges, edges[1:], kinds)]
     return out
