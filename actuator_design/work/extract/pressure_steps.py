@@ -28,7 +28,8 @@ level with ripple (and often an overshoot after the fill), then the valve vents.
   is its own trial (a work loop, never still for that long, is not split).
 - **Baseline and tail**: a trial spans from halfway through the vent before it to halfway through
   the vent after it, trimmed to the samples at the step's own length (a length change between two
-  holds belongs to neither). The vented samples before the step are the trial's baseline.
+  holds belongs to neither); its baseline, the samples before the step, starts once the previous
+  step has exhausted (the pressure back below half the rise).
 
 References: Chou, C.-P. & Hannaford, B. (1996). Measurement and modeling of McKibben pneumatic
 artificial muscles. *IEEE Trans. Robot. Autom.* 12(1), 90–102. Tondu, B. & Lopez, P. (2000).
@@ -146,7 +147,7 @@ def _same_length(length, i: int, lo: int, hi: int, step: int) -> int:
     """Walk from ``i`` by ``step`` towards ``lo`` or ``hi`` while the length stays at its value at ``i``."""
     if length is None or hi <= lo:
         return lo if step < 0 else hi
-    tol = max(6.0 * noise_level(length[lo:hi]), 0.5 * ISOMETRIC_LENGTH_FRACTION * abs(float(length[i])))
+    tol = max(6.0 * noise_level(length[lo:hi]), 0.2 * ISOMETRIC_LENGTH_FRACTION * abs(float(length[i])))
     part = length[lo:i] if step < 0 else length[i:hi]
     off = np.flatnonzero(np.abs(part - length[i]) > tol)
     if not off.size:
@@ -197,7 +198,8 @@ def pressure_steps(pressure, length, rate_hz: float, unit: str = "Pa") -> list[t
     pressure = np.asarray(pressure, dtype=float)
     n = len(pressure)
     baseline, rise, sigma = _levels(pressure, rate_hz)
-    steps = _pressurized(pressure, smooth(pressure, rate_hz), baseline, rise, rate_hz)
+    smoothed = smooth(pressure, rate_hz)
+    steps = _pressurized(pressure, smoothed, baseline, rise, rate_hz)
     held = not steps and n > 0 and baseline > RISE_NOISE * sigma       # pressurized throughout, never vented
     pieces = _pieces(pressure, length, [(0, n)] if held else steps, rise, rate_hz)
     out = []
@@ -206,6 +208,9 @@ def pressure_steps(pressure, length, rate_hz: float, unit: str = "Pa") -> list[t
         next_start, next_kind = (pieces[k + 1][0], pieces[k + 1][2]) if k + 1 < len(pieces) else (n, "step")
         before = (prev_end + a) // 2 if kind == "step" else prev_end
         after = (b + next_start) // 2 if next_kind == "step" else next_start
+        if kind == "step":       # the baseline: vented (the previous step exhausted) and at the step's length
+            pressed = [r for r in runs(smoothed[before:a] > baseline + 0.5 * rise) if r[1] < a - before]
+            before = before + pressed[-1][1] if pressed else before      # (not this step's own rise)
         start = _same_length(length, a, before, a, -1) if kind == "step" else a
         stop = _same_length(length, b - 1, b, after, 1) if b < after else b
         level = _kpa(median(pressure[a:b]), unit)
