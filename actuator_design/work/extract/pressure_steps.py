@@ -12,7 +12,9 @@ level with ripple (and often an overshoot after the fill), then the valve vents.
   RISE_FRACTION x range)`` (``range``: the 99.5th percentile above the baseline) and stays pressurized
   until it falls below half that rise (hysteresis, so ripple about any held level never splits a
   step); dips shorter than ``MIN_VENT_S`` are joined, runs shorter than ``MIN_STEP_S`` dropped. One
-  threshold serves steps of 50 kPa and of 600 kPa in one file.
+  threshold serves steps of 50 kPa and of 600 kPa in one file. A recording that never steps but
+  whose lowest pressure lies far above zero gauge (``RISE_NOISE`` sigmas) is pressurized throughout:
+  one held step.
 - **Held levels**: a level is held where the pressure's ``LEVEL_S`` moving mean changes by less
   than the rise over ``LEVEL_S``; held runs whose levels differ by less than the rise are one level.
   A step's active segment ends where its last held level ends: the vent that follows (the force
@@ -74,7 +76,7 @@ def is_pressure_unit(unit) -> bool:
         return False
 
 
-def _levels(pressure, rate_hz):
+def _baseline_and_rise(pressure):
     """``(baseline, rise, sigma)`` [Pa]: unpressurized level, the rise a step needs, the noise."""
     sigma = noise_level(pressure)
     low = float(np.percentile(pressure, 2))
@@ -93,7 +95,8 @@ def _pressurized(raw, ps, baseline, rise, rate_hz) -> list[tuple[int, int]]:
         if not above.size:
             continue
         a1 = a + int(above[0])
-        b = a + int(np.flatnonzero(raw[a:b] > baseline + 0.5 * rise)[-1]) + 1 if np.any(raw[a:b] > baseline + 0.5 * rise) else b
+        raised = np.flatnonzero(raw[a:b] > baseline + 0.5 * rise)
+        b = a + int(raised[-1]) + 1 if raised.size else b
         if out and a - out[-1][1] < MIN_VENT_S * rate_hz:
             out[-1][1] = b
         else:
@@ -171,11 +174,11 @@ def _pieces(pressure, length, steps, rise, rate_hz) -> list[tuple[int, int, str]
     return out
 
 
-def _kpa(value: float, unit: str) -> str:
-    return f"{value / 1e3:.4g} kPa" if unit == "Pa" else f"{value:.4g} {unit}"
+def _kpa(value_pa: float) -> str:
+    return f"{value_pa / 1e3:.4g} kPa"
 
 
-def pressure_steps(pressure, length, rate_hz: float, unit: str = "Pa") -> list[tuple[int, int, int, int, str]]:
+def pressure_steps(pressure, length, rate_hz: float) -> list[tuple[int, int, int, int, str]]:
     """The trials of a recording whose activation is a pressure (rules in the module doc).
 
     Parameters
@@ -186,8 +189,6 @@ def pressure_steps(pressure, length, rate_hz: float, unit: str = "Pa") -> list[t
         The length column [m], to keep each trial at its step's length and to split releases.
     rate_hz : float
         Sample rate [Hz].
-    unit : str
-        The pressure's unit (``"Pa"`` for a tidy table), for the evidence text.
 
     Returns
     -------
@@ -197,7 +198,7 @@ def pressure_steps(pressure, length, rate_hz: float, unit: str = "Pa") -> list[t
     """
     pressure = np.asarray(pressure, dtype=float)
     n = len(pressure)
-    baseline, rise, sigma = _levels(pressure, rate_hz)
+    baseline, rise, sigma = _baseline_and_rise(pressure)
     smoothed = smooth(pressure, rate_hz)
     steps = _pressurized(pressure, smoothed, baseline, rise, rate_hz)
     held = not steps and n > 0 and baseline > RISE_NOISE * sigma       # pressurized throughout, never vented
@@ -213,9 +214,9 @@ def pressure_steps(pressure, length, rate_hz: float, unit: str = "Pa") -> list[t
             before = before + pressed[-1][1] if pressed else before      # (not this step's own rise)
         start = _same_length(length, a, before, a, -1) if kind == "step" else a
         stop = _same_length(length, b - 1, b, after, 1) if b < after else b
-        level = _kpa(median(pressure[a:b]), unit)
+        level = _kpa(median(pressure[a:b]))
         evidence = (f"pressure held at {level} throughout the recording" if held and kind == "step" else
-                    f"pressure step to {level} from {_kpa(baseline, unit)} (rise threshold {_kpa(rise, unit)})"
+                    f"pressure step to {level} from {_kpa(baseline)} (rise threshold {_kpa(rise)})"
                     if kind == "step" else f"{kind} at {level}")
         out.append((start, max(stop, b), a, b, evidence))
     return out
