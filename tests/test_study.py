@@ -272,8 +272,15 @@ def test_an_unscored_group_has_no_rank_and_no_verdict_in_every_face(small_dir, t
     assert scored == list(range(1, len(scored) + 1))
 
 
-def test_a_failed_group_names_its_failed_criteria(small_dir, tmp_path):
-    result = ad.study(small_dir, pattern="{actuator}_{condition}_{trial}.csv", lo=0.2)
+def test_a_failed_group_names_its_failed_criteria(tmp_path, monkeypatch):
+    """An actuator with a flat force-length and force-velocity curve (outside Klute's bands) beside one
+    inside them; the study fixture's own actuators fail nothing once their releases are read as
+    releases (they failed only while some were taken for ramps)."""
+    monkeypatch.setitem(ACTUATORS, "pam-flat", {"k": (-1.0, 2.0, 0.0), "a_rel": 1.0, "f0_n": 300.0, "v0_m_s": 0.5})
+    root = tmp_path / "rigs"
+    write_study(root, repeats=1, actuators=("pam-a", "pam-flat"))
+    (root / "manifest.csv").unlink()
+    result = ad.study(root, pattern="{actuator}_{condition}_{trial}.csv", lo=0.2)
     table = result.presentation()[0]
     assert any(g.score is not None and g.score.failures for g in result.groups)
     for group, row in zip(result.groups, table.rows):

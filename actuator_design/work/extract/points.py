@@ -30,7 +30,8 @@ import numpy as np
 
 from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, SkippedTrial
 from actuator_design.errors import UsageError, ValidationError
-from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, pressure_steps, release_or_ramp, stimulated
+from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, stimulated
+from actuator_design.work.extract import pressure_steps, release_or_ramp
 from actuator_design.work.extract.protocol import metadata_protocol
 from actuator_design.work.extract.signals import derivative, median, smooth
 from actuator_design.work.extract.trials import column_view, find_trials

@@ -4,8 +4,9 @@ precedence.
 
 A :class:`Trial` is a contiguous slice of the table plus the *active segment* inside it: the interval
 over which the muscle is driven (the whole trial for ``trial`` ids and explicit windows; the stimulus
-interval for stim- or protocol-found trials). Extractors look for their steady window inside the active
-segment; the samples before it (when there are any) are the trial's unactivated baseline.
+interval for stim- or protocol-found trials; the held pressure for a pressure step). Extractors look
+for their steady window inside the active segment; the samples before it (when there are any) are the
+trial's unactivated baseline.
 
 Aurora protocol array: its timeline (:mod:`.protocol`) gives one trial per stimulus, or per sine wave
 for a work loop, and each trial carries the protocol the array commands (``hint``) with the step it
@@ -227,8 +228,9 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
     Raises
     ------
     ValidationError
-        No time column; a window outside the data or spanning two trials; nothing to find trials
-        from (no trial ids, no stimulus in the protocol, no stim channel, no window).
+        No time column; a window outside the data or spanning two trials; a stim channel in a
+        pressure unit (the pressure is the activation); nothing to find trials from (no trial ids, no
+        stimulus in the protocol, no stim channel, no pressure that steps, no window).
     """
     if "time" not in table:
         raise ValidationError("the table has no time column; trials and windows need time (give a sample "
