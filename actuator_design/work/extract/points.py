@@ -31,6 +31,7 @@ import numpy as np
 from actuator_design.domain.points import PROTOCOLS, BenchPoint, Extraction, SkippedTrial
 from actuator_design.errors import UsageError, ValidationError
 from actuator_design.work.extract import isometric, isotonic, isovelocity, motion, passive, stimulated
+from actuator_design.work.extract import pressure_steps, release_or_ramp
 from actuator_design.work.extract.protocol import metadata_protocol
 from actuator_design.work.extract.signals import mean, median, percentiles
 from actuator_design.work.extract.trialdata import TrialData
@@ -124,7 +125,11 @@ def _held_or_looping(data: TrialData) -> tuple[str | None, str | None, list | No
 
 def _moving_kind(data: TrialData) -> tuple[str, str]:
     """The last rule of :func:`classify`: a moving trial's ramp (constant velocity) or release
-    (constant force), and the evidence."""
+    (constant force), and the evidence: what its main stroke holds constant
+    (:mod:`.release_or_ramp`), else the shares of its moving samples."""
+    found = release_or_ramp.moving_kind(data, data.rate_hz)
+    if found is not None:
+        return found
     v = data.shortening()
     # "moving" is judged against the typical speed of the motion, not its peak: a release's recoil (the
     # series elasticity giving up force) is brief and much faster than the shortening that follows
@@ -202,6 +207,8 @@ def _one_point(kind, evidence, data: TrialData, trial, settings, source, unit, c
         if trial.explicit and context is not None and context.active_start - context.start >= 5 \
                 and trial.start >= context.active_start and context.detection != "trial column":
             baseline = median(force[context.start:context.active_start])
+        elif trial.detection == pressure_steps.DETECTION and trial.active_start - trial.start >= 5:
+            baseline = median(data["force"][:trial.active_start - trial.start])     # vented, at the same length
         return isometric.extract_isometric(data, trial, rate, min_window_s=settings.min_plateau_s,
                                            baseline_n=baseline, **common)
     if kind == "isotonic":

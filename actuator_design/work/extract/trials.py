@@ -1,10 +1,12 @@
-"""Find the trials of a tidy bench table: explicit windows, ``trial`` ids, the Aurora protocol array, or
-the stim channel, in that order of precedence.
+"""Find the trials of a tidy bench table: explicit windows, ``trial`` ids, the Aurora protocol array,
+the stim channel, or the steps of a pressure activation (:mod:`.pressure_steps`), in that order of
+precedence.
 
 A :class:`Trial` is a contiguous slice of the table plus the *active segment* inside it: the interval
 over which the muscle is driven (the whole trial for ``trial`` ids and explicit windows; the stimulus
-interval for stim- or protocol-found trials). Extractors look for their steady window inside the active
-segment; the samples before it (when there are any) are the trial's unactivated baseline.
+interval for stim- or protocol-found trials; the held pressure for a pressure step). Extractors look
+for their steady window inside the active segment; the samples before it (when there are any) are the
+trial's unactivated baseline.
 
 Aurora protocol array: its timeline (:mod:`.protocol`) gives one trial per stimulus, or per sine wave
 for a work loop, and each trial carries the protocol the array commands (``hint``) with the step it
@@ -19,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from actuator_design.errors import ValidationError
+from actuator_design.work.extract import pressure_steps
 from actuator_design.work.extract.protocol import STIMULUS_KINDS, protocol_events
 from actuator_design.work.extract.signals import run_bounds
 
@@ -39,7 +42,8 @@ class Trial:
     active_start, active_stop : int
         Row range over which the muscle is driven (inside ``[start, stop)``).
     detection : str
-        ``"trial column"``, ``"protocol array"``, ``"stim channel"`` or ``"explicit window"``.
+        ``"trial column"``, ``"protocol array"``, ``"stim channel"``, ``"pressure steps"`` or
+        ``"explicit window"``.
     action : str or None
         Protocol action (``"Stimulus-Tetanus"``) when found from the protocol array.
     explicit : bool
@@ -246,8 +250,9 @@ def find_trials(table, *, windows=None, source=None) -> list[Trial]:
     Raises
     ------
     ValidationError
-        No time column; a window outside the data or spanning two trials; nothing to find trials
-        from (no trial ids, no stimulus in the protocol, no stim channel, no window).
+        No time column; a window outside the data or spanning two trials; a stim channel in a
+        pressure unit (the pressure is the activation); nothing to find trials from (no trial ids, no
+        stimulus in the protocol, no stim channel, no pressure that steps, no window).
     """
     require_time(table, source)
     return trials_of(table_columns(table), table.attrs.get("actuator_design") or {}, windows=windows, source=source)
@@ -279,8 +284,26 @@ def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[T
     steps = _protocol_trials(protocol_events(meta.get("protocol")))
     if steps:
         return _from_protocol(time, steps, source)
+    if "stim" in columns and pressure_steps.is_pressure_unit((meta.get("units") or {}).get("stim")):
+        raise ValidationError(f"the stim channel is a pressure ({meta['units']['stim']}): map that channel as the "
+                              "activation (--map activation=<channel>), not as stim; its pressure steps are then "
+                              "found as trials", source=source)
     if "stim" in columns and float(np.max(columns["stim"])) > 0:
         return _from_stim(time, np.asarray(columns["stim"], dtype=float))
-    raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step and "
-                          "there is no stim channel (or it never fires); map the stim channel with --map "
-                          "stim=<channel> or give --window T0:T1", source=source)
+    if "activation" in columns and meta.get("activation_unit") == "Pa":
+        found = _from_pressure(columns, time, meta)
+        if found:
+            return found
+    raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step, "
+                          "there is no stim channel (or it never fires) and no pressure column that steps; "
+                          "map the stim channel with --map stim=<channel>, the pressure with --map "
+                          "activation=<channel>, or give --window T0:T1", source=source)
+
+
+def _from_pressure(columns, time, meta) -> list[Trial]:
+    """Trials of a pneumatic recording: one per pressure step (:mod:`.pressure_steps`)."""
+    rate = meta.get("sample_rate_hz") or (1.0 / float(np.median(np.diff(time))) if len(time) > 1 else 1.0)
+    length = np.asarray(columns["length"], dtype=float) if "length" in columns else None
+    found = pressure_steps.pressure_steps(np.asarray(columns["activation"], dtype=float), length, float(rate))
+    return [Trial(f"pressure {k + 1}", start, stop, a, b, pressure_steps.DETECTION, evidence=evidence)
+            for k, (start, stop, a, b, evidence) in enumerate(found)]
