@@ -126,7 +126,10 @@ def force_velocity_samples(points, fit, v_lo: float | None = None, source: str |
     fl = _level_fit(fit, releases)
     vlo, method = _velocity_scale(fit, v_lo)
     lengths = [p.length_m * 1e3 for p in releases]
-    notes = [f"force-velocity samples: {len(releases)} releases taken at {min(lengths):.1f}–{max(lengths):.1f} mm"]
+    every = sum(p.protocol == "isotonic" and p.role == "active" and p.velocity_m_s > 0 for p in points)
+    level = "" if every == len(releases) else f" at the highest activation (of {every})"
+    notes = [f"force-velocity samples: {len(releases)} releases{level} taken at {min(lengths):.1f}–"
+             f"{max(lengths):.1f} mm"]
     if fl is None or vlo is None:
         why = ("no force-length fit at the releases' level, so FL at their lengths is unknown" if fl is None
                else "Hill's law was not fitted, so V0 is unknown; state a target VLo")

@@ -116,7 +116,7 @@ def _held_or_looping(data: TrialData) -> tuple[str | None, str | None, list | No
     span = float(high - low)
     middle = abs(median(length))
     if span <= isometric.ISOMETRIC_LENGTH_FRACTION * middle:
-        return "isometric", f"signals: length stays within {span * 1e3:.3g} mm (0.5 % of {middle * 1e3:.4g} mm)", None
+        return "isometric", f"signals: length stays within {span * 1e3:.3g} mm (under 0.5 % of {middle * 1e3:.4g} mm)", None
     moves = motion.strokes(data["length"], data.rate_hz, data.shortening(motion.SPAN_S))
     if motion.is_work_loop(moves):
         return WORK_LOOP, motion.describe_work_loop(moves, data["length"]), moves
