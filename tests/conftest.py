@@ -40,3 +40,14 @@ def pytest_terminal_summary(terminalreporter):
     cases = corpus.all_cases()
     checks = sum(len(case.expect) for case in cases)
     terminalreporter.write_line(f"bad-input corpus: {len(cases)} cases, {checks} case x command checks")
+
+
+@pytest.fixture(scope="session")
+def generator():
+    """The campaign's generator module (``data/tools/generate_bench.py``); skips outside a checkout."""
+    from release_fixtures import load_generator
+
+    module = load_generator()
+    if module is None:
+        pytest.skip("data/tools/generate_bench.py is not present (not a repository checkout)")
+    return module

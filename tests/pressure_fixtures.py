@@ -23,18 +23,12 @@ from pathlib import Path
 
 import numpy as np
 
-import release_fixtures as rf
 
 OVERSHOOT, OVERSHOOT_TAU_S = 0.08, 0.05
 RIPPLE, RIPPLE_HZ = 0.015, 23.0
 WOBBLE_M, WOBBLE_HZ = 1.5e-5, 31.0
 #: Valve opening after the start of each hold [s]; vented tail before its end [s].
 OPEN_S, VENT_S = 0.25, 0.35
-
-
-def load_generator():
-    """The campaign's generator module, or None outside a repository checkout."""
-    return rf.load_generator()
 
 
 def _regulator(t, open_s, close_s, level_pa, filled_s):

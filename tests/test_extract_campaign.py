@@ -244,21 +244,6 @@ def test_damper_does_not_bring_the_force_velocity_curve_into_the_band(assessed):
         assert hill is None or hill.linear_limit
 
 
-@pytest.fixture(scope="module")
-def generator():
-    """The campaign's generator script (kept in the repository, not shipped in the package)."""
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "data" / "tools" / "generate_bench.py"
-    if not path.is_file():
-        pytest.skip("data/tools/generate_bench.py is not present (not a repository checkout)")
-    spec = importlib.util.spec_from_file_location("generate_bench", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def _quasi_steady_excursion(generator, damper_coefficient):
     """Largest excursion [FLo] above the force-velocity band of the campaign rig's quasi-steady isotonic
     points at the release length (no recoil: the tension of the pneumatic model shortening steadily

@@ -22,14 +22,6 @@ VELOCITY_REL_TOL = {"bare": 0.05, "damped": 0.01}
 LOAD_TOL_N = {"bare": 4.0, "damped": 2.0}
 
 
-@pytest.fixture(scope="module")
-def generator():
-    module = rf.load_generator()
-    if module is None:
-        pytest.skip("data/tools/generate_bench.py is not present (not a repository checkout)")
-    return module
-
-
 @pytest.fixture(scope="module", params=VARIANTS)
 def recording(generator, request, tmp_path_factory):
     columns, truth = rf.continuous_releases(generator, request.param)

@@ -11,7 +11,6 @@ import re
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from actuator_design.cli.main import main
@@ -34,14 +33,6 @@ FORCE_REL, FORCE_ABS_N = 0.003, 0.15
 SAME_FORCE_N, SAME_LENGTH_M, SAME_VELOCITY_REL = 0.1, 2e-4, 0.015
 
 
-@pytest.fixture(scope="module")
-def gen():
-    module = pf.load_generator()
-    if module is None:
-        pytest.skip("data/tools/generate_bench.py is not present (not a repository checkout)")
-    return module
-
-
 def _plain(table, path: Path) -> Path:
     """``table`` (tidy, SI) as a pneumatic rig writes it: time, length, force, pressure, nothing else."""
     return pf.write_plain(path, {"time": table["time"].to_numpy(), "length": table["length"].to_numpy(),
@@ -53,21 +44,21 @@ def _plain(table, path: Path) -> Path:
 
 
 @pytest.fixture(scope="module")
-def campaign(gen, tmp_path_factory):
+def campaign(generator, tmp_path_factory):
     """Passive hold at 0 kPa, then steps of 50, 600 and 200 kPa vented between them, a vented move to a
     new length, and a step to 400 kPa there: fill, overshoot, ripple, wobble, noise."""
     holds = [(0.27, 0.0, 1.2), (0.27, 5e4, 1.6), (0.27, 6e5, 1.6), (0.27, 2e5, 1.6)]
     pieces, truth = [], []
     for length, pressure, duration in holds:
-        columns, row = pf.hold(gen, length, pressure, duration)
+        columns, row = pf.hold(generator, length, pressure, duration)
         pieces.append(columns)
         truth.append(row)
-    pieces.append(pf.move(gen, 0.27, 0.255))
-    columns, row = pf.hold(gen, 0.255, 4e5, 1.6)
+    pieces.append(pf.move(generator, 0.27, 0.255))
+    columns, row = pf.hold(generator, 0.255, 4e5, 1.6)
     pieces.append(columns)
     truth.append(row)
-    path = pf.write_plain(tmp_path_factory.mktemp("pneumatic") / "steps.csv", pf.record(gen, pieces))
-    starts = np.cumsum([0] + [p["length"].size for p in pieces]) / gen.RECORDING["sample_rate_hz"]
+    path = pf.write_plain(tmp_path_factory.mktemp("pneumatic") / "steps.csv", pf.record(generator, pieces))
+    starts = np.cumsum([0] + [p["length"].size for p in pieces]) / generator.RECORDING["sample_rate_hz"]
     offsets = [starts[k] for k in (0, 1, 2, 3, 5)]
     return path, [dict(r, t0=t0) for r, t0 in zip(truth, offsets)]
 
@@ -114,24 +105,24 @@ def test_baseline_stays_at_the_steps_length(campaign):
     assert table["time"].to_numpy()[last.start] > truth[-1]["t0"] - 0.2
 
 
-def test_ripple_never_splits_a_step_and_a_fast_vent_does(gen, tmp_path, monkeypatch):
+def test_ripple_never_splits_a_step_and_a_fast_vent_does(generator, tmp_path, monkeypatch):
     """A strong ripple (8 % of the level) on a long hold stays one trial; two steps 30 ms apart are two."""
     monkeypatch.setattr(pf, "RIPPLE", 0.08)
-    one, _ = pf.hold(gen, 0.27, 3e5, 3.0)
-    first, _ = pf.hold(gen, 0.27, 4e5, 1.4, vent=False)
-    vent = {c: a[:30] for c, a in pf.hold(gen, 0.27, 0.0, 0.2)[0].items()}    # 30 ms at the exhaust level
-    second, _ = pf.hold(gen, 0.27, 4e5, 1.4, open_s=0.0)
-    table = read_bench(pf.write_plain(tmp_path / "ripple.csv", pf.record(gen, [one])))
+    one, _ = pf.hold(generator, 0.27, 3e5, 3.0)
+    first, _ = pf.hold(generator, 0.27, 4e5, 1.4, vent=False)
+    vent = {c: a[:30] for c, a in pf.hold(generator, 0.27, 0.0, 0.2)[0].items()}    # 30 ms at the exhaust level
+    second, _ = pf.hold(generator, 0.27, 4e5, 1.4, open_s=0.0)
+    table = read_bench(pf.write_plain(tmp_path / "ripple.csv", pf.record(generator, [one])))
     assert len(find_trials(table)) == 1
-    table = read_bench(pf.write_plain(tmp_path / "vent.csv", pf.record(gen, [first, vent, second])))
+    table = read_bench(pf.write_plain(tmp_path / "vent.csv", pf.record(generator, [first, vent, second])))
     assert [t.detection for t in find_trials(table)] == ["pressure steps"] * 2
 
 
-def test_a_staircase_gives_one_trial_per_level(gen, tmp_path):
+def test_a_staircase_gives_one_trial_per_level(generator, tmp_path):
     """200 -> 400 -> 600 kPa without venting: each level a trial (the later ones without a baseline),
     each passive-subtracted with the staircase's vented baseline at that length."""
-    columns, truth = pf.staircase(gen, 0.29, [2e5, 4e5, 6e5], 0.8)
-    path = pf.write_plain(tmp_path / "stairs.csv", pf.record(gen, [pf.hold(gen, 0.29, 0.0, 0.5)[0], columns]))
+    columns, truth = pf.staircase(generator, 0.29, [2e5, 4e5, 6e5], 0.8)
+    path = pf.write_plain(tmp_path / "stairs.csv", pf.record(generator, [pf.hold(generator, 0.29, 0.0, 0.5)[0], columns]))
     trials = find_trials(read_bench(path))
     assert len(trials) == 3
     assert "staircase level" in trials[1].evidence and trials[1].active_start == trials[1].start
@@ -221,9 +212,9 @@ def test_plain_campaign_fits_and_checks_like_the_original(plain_campaign, tmp_pa
 
 
 @pytest.mark.parametrize("variant", ["bare", "damped"])
-def test_releases_under_a_held_pressure_are_one_trial_each(gen, variant, tmp_path):
+def test_releases_under_a_held_pressure_are_one_trial_each(generator, variant, tmp_path):
     """The lab's continuous series (re-stretch after each release, supply left on) without its trigger."""
-    columns, truth = rf.continuous_releases(gen, variant)
+    columns, truth = rf.continuous_releases(generator, variant)
     path = pf.write_plain(tmp_path / "releases.csv", columns)
     trials = find_trials(read_bench(path))
     assert len(trials) == len(truth)
@@ -236,13 +227,13 @@ def test_releases_under_a_held_pressure_are_one_trial_each(gen, variant, tmp_pat
         assert p.force_n == pytest.approx(q.force_n, abs=SAME_FORCE_N)
 
 
-def _release(gen, damper, load_n, stop_m, seed, force_noise_n=0.02, length_noise_m=1e-6):
+def _release(generator, damper, load_n, stop_m, seed, force_noise_n=0.02, length_noise_m=1e-6):
     """A quick release on the campaign's rig with ``damper``, recorded with low noise (a clean rig)."""
     from actuator_design.domain.pneumatic import Load
     from actuator_design.work.simulation import simulate_quick_release
 
-    rig = dataclasses.replace(gen.rig("damped"), damper=damper)
-    rec = simulate_quick_release(rig, Load(gen.RIG["load_mass_kg"], load_n), 0.3, 0.5, 0.9, 1000.0, stop_m)
+    rig = dataclasses.replace(generator.rig("damped"), damper=damper)
+    rec = simulate_quick_release(rig, Load(generator.RIG["load_mass_kg"], load_n), 0.3, 0.5, 0.9, 1000.0, stop_m)
     rng = np.random.default_rng(seed)
     return {"time": rec.time_s, "length": rec.length_m + rng.normal(0, length_noise_m, rec.time_s.size),
             "force": rec.force_n + rng.normal(0, force_noise_n, rec.time_s.size)}
@@ -254,24 +245,24 @@ def _release(gen, damper, load_n, stop_m, seed, force_noise_n=0.02, length_noise
     ("orifice", 30000.0, 38.0, 0.29),
     ("none", 0.0, 122.0, 0.215),
 ])
-def test_a_clean_release_at_constant_load_is_isotonic(gen, kind, coefficient, load_n, stop_m):
+def test_a_clean_release_at_constant_load_is_isotonic(generator, kind, coefficient, load_n, stop_m):
     """The first case was 'isovelocity' before (80 % of the moving samples at constant velocity, 75 %
     at constant force)."""
     from actuator_design.domain.pneumatic import Damper
 
-    data = _release(gen, Damper(kind, coefficient), load_n, stop_m, seed=4)
+    data = _release(generator, Damper(kind, coefficient), load_n, stop_m, seed=4)
     kind_found, evidence = classify(data, 1000.0)
     assert kind_found == "isotonic", evidence
     assert "constant force" in evidence
 
 
 @pytest.mark.parametrize("speed, end", [(0.01, 0.29), (0.03, 0.27), (0.1, 0.29), (0.3, 0.27)])
-def test_a_servo_ramp_with_wobble_stays_isovelocity(gen, speed, end):
+def test_a_servo_ramp_with_wobble_stays_isovelocity(generator, speed, end):
     """Held at 600 kPa with regulator ripple in the force, the servo's wobble on the length and sensor
     noise; with the wobble the shares rule called most of these isotonic."""
     from actuator_design.work.simulation import Supply, simulate_length_ramp
 
-    rec = simulate_length_ramp(gen.rig("bare"), 0.3, end, speed, 0.5, 0.5 + (0.3 - end) / speed + 0.3, 1000.0,
+    rec = simulate_length_ramp(generator.rig("bare"), 0.3, end, speed, 0.5, 0.5 + (0.3 - end) / speed + 0.3, 1000.0,
                                Supply(), 6e5)
     rng = np.random.default_rng(5)
     t = rec.time_s

@@ -247,7 +247,7 @@ def manifest(tmp_path_factory, bad):
             rows.append(f"{actuator}/{path.name},{actuator},{pressure} kPa,{name}")
     bad_copy = root / "mixed.csv"
     bad_copy.write_bytes(bad["trial 16 fails"].read_bytes())
-    rows.append(f"mixed.csv,pam-a,600 kPa,mixed")
+    rows.append("mixed.csv,pam-a,600 kPa,mixed")
     path = root / "manifest.csv"
     path.write_text("file,actuator,condition,trial\n" + "\n".join(rows) + "\n", encoding="utf-8")
     return path
