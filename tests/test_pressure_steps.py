@@ -285,3 +285,30 @@ def test_aurora_recordings_read_as_before(name):
         assert trial.detection == "protocol array"
         data = {c: table[c].to_numpy(dtype=float)[trial.start:trial.stop] for c in ("time", "length", "force")}
         assert classify(data, rate)[0] == trial.hint
+
+
+def test_a_trial_column_recording_takes_each_trials_vented_start_as_its_baseline(generator, tmp_path):
+    """A rig that numbers its trials and starts each at 0 kPa before the valve opens: the step inside each
+    trial is its active segment and the vented start its passive force, as without the trial column
+    (before, the whole trial was active and no passive force was subtracted)."""
+    import pandas as pd
+
+    pieces, truth = [], []
+    for pressure in (6e5, 2e5, 4e5):
+        columns, row = pf.hold(generator, 0.27, pressure, 1.6)
+        pieces.append(columns)
+        truth.append(row)
+    columns = pf.record(generator, pieces)
+    trial = np.repeat(np.arange(1, 4), [p["length"].size for p in pieces])
+    numbered = tmp_path / "numbered.csv"
+    pd.DataFrame({"time [s]": columns["time"], "length [mm]": columns["length"] * 1e3, "force [N]": columns["force"],
+                  "pressure [kPa]": columns["pressure"] / 1e3, "trial": trial}).to_csv(numbered, index=False,
+                                                                                      float_format="%.6f")
+    plain = pf.write_plain(tmp_path / "plain.csv", columns)
+    with_ids, without = extract_rigs(numbered).points, extract_rigs(plain).points
+    assert [p.trial for p in with_ids] == [1, 2, 3] and len(without) == 3
+    for p, q, row in zip(with_ids, without, truth):
+        assert p.detection.startswith("pressure steps in a trial column")
+        assert p.passive_force_n == pytest.approx(row["passive_force_n"] + 1.5, abs=0.05)   # + load-cell offset
+        assert p.force_n == pytest.approx(row["active_force_n"], rel=FORCE_REL, abs=FORCE_ABS_N)
+        assert p.force_n == pytest.approx(q.force_n, abs=SAME_FORCE_N)

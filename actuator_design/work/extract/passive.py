@@ -115,7 +115,8 @@ def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]
         The points in order; each active isotonic point has ``total_force_n`` (the measured force),
         ``passive_force_n`` (None when no hold covers its length) and ``passive_subtraction`` set.
     """
-    passive = [p for p in points if p.role == "passive" and p.protocol == "isometric"] + _vented_baselines(points)
+    holds = [p for p in points if p.role == "passive" and p.protocol == "isometric"]
+    vented = _vented_baselines(points)
     out = []
     for p in points:
         if p.protocol != "isotonic" or p.role != "active":
@@ -123,7 +124,7 @@ def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]
             continue
         total = p.total_force_n if p.total_force_n is not None else p.force_n
         p = replace(p, total_force_n=total)
-        found = passive_at(p.length_m, passive) if subtract else None
+        found = (passive_at(p.length_m, holds) or passive_at(p.length_m, vented)) if subtract else None
         if found is None:
             text = NOT_REQUESTED if not subtract else "none: no unactivated hold covers this length"
             out.append(_noted(p, text))

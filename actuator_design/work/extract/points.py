@@ -207,7 +207,7 @@ def _one_point(kind, evidence, data: TrialData, trial, settings, source, unit, c
         if trial.explicit and context is not None and context.active_start - context.start >= 5 \
                 and trial.start >= context.active_start and context.detection != "trial column":
             baseline = median(force[context.start:context.active_start])
-        elif trial.detection == pressure_steps.DETECTION and trial.active_start - trial.start >= 5:
+        elif trial.detection.startswith(pressure_steps.DETECTION) and trial.active_start - trial.start >= 5:
             baseline = median(data["force"][:trial.active_start - trial.start])     # vented, at the same length
         return isometric.extract_isometric(data, trial, rate, min_window_s=settings.min_plateau_s,
                                            baseline_n=baseline, **common)

@@ -280,6 +280,8 @@ def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[T
         change = np.flatnonzero(np.diff(trial_ids) != 0) + 1
         for a, b in zip(np.concatenate(([0], change)), np.concatenate((change, [len(trial_ids)]))):
             trials.append(Trial(int(trial_ids[a]), int(a), int(b), int(a), int(b), "trial column"))
+        if "activation" in columns and meta.get("activation_unit") == "Pa":
+            trials = [_stepped(t, columns, time, meta) for t in trials]
         return trials
     steps = _protocol_trials(protocol_events(meta.get("protocol")))
     if steps:
@@ -298,6 +300,19 @@ def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[T
                           "there is no stim channel (or it never fires) and no pressure column that steps; "
                           "map the stim channel with --map stim=<channel>, the pressure with --map "
                           "activation=<channel>, or give --window T0:T1", source=source)
+
+
+def _stepped(trial: Trial, columns, time, meta) -> Trial:
+    """A trial-column trial of a pneumatic recording whose pressure steps once inside it, after a vented
+    start: its active segment is the step, its vented start the baseline (:mod:`.pressure_steps`);
+    any other trial as it is (a 0 kPa hold, a pressure held throughout)."""
+    a, b = trial.start, trial.stop
+    found = _from_pressure({c: columns[c][a:b] for c in ("activation", "length") if c in columns}, time[a:b], meta)
+    if len(found) != 1 or found[0].active_start < 5:
+        return trial
+    step = found[0]
+    return Trial(trial.trial, a, b, a + step.active_start, a + step.active_stop,
+                 f"{pressure_steps.DETECTION} in a trial column", evidence=step.evidence)
 
 
 def _from_pressure(columns, time, meta) -> list[Trial]:
