@@ -10,10 +10,10 @@ The active force of a point is its total force minus the passive force at the sa
    (``diagnostics["baseline_force_n"]``), or for a staircase level, which has none, those of the
    other steps at its length.
 
-Isometric holds are passive-subtracted recording by recording (:func:`subtract_passive`); isotonic
-releases, often recorded in another file than the holds, are passive-subtracted against the holds
-of the whole run (:func:`subtract_passive_releases`), so the force-velocity points are the same
-quantity as the force-length points. Every point says in ``diagnostics["passive_subtraction"]``
+Isometric holds are passive-subtracted recording by recording (:func:`subtract_passive`); the moving
+points, isotonic releases and isovelocity ramps, often recorded in another file than the holds, are
+passive-subtracted against the holds of the whole run (:func:`subtract_passive_releases`), so the
+force-velocity points are the same quantity as the force-length points. Every point says in ``diagnostics["passive_subtraction"]``
 what was done; with ``subtract=False`` total force is kept and the reason stated.
 """
 
@@ -26,6 +26,8 @@ import numpy as np
 from actuator_design.domain.points import BenchPoint
 from actuator_design.work.extract.pressure_steps import DETECTION
 
+#: The protocols of moving points: a ramp's total force holds the same passive force as a release's.
+MOVING = ("isotonic", "isovelocity")
 #: Two isometric points share a length within max(this, 0.2 % of the length) [m].
 SAME_LENGTH_M = 2.5e-4
 #: The note a point carries when subtraction was switched off.
@@ -99,7 +101,8 @@ def _vented_baselines(points) -> list[BenchPoint]:
 
 
 def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]:
-    """Isotonic releases of a run with the passive force at each release's length subtracted.
+    """The moving points of a run (isotonic releases, isovelocity ramps) with the passive force at each
+    point's length subtracted.
 
     Parameters
     ----------
@@ -112,14 +115,14 @@ def subtract_passive_releases(points, subtract: bool = True) -> list[BenchPoint]
     Returns
     -------
     list of BenchPoint
-        The points in order; each active isotonic point has ``total_force_n`` (the measured force),
+        The points in order; each active moving point has ``total_force_n`` (the measured force),
         ``passive_force_n`` (None when no hold covers its length) and ``passive_subtraction`` set.
     """
     holds = [p for p in points if p.role == "passive" and p.protocol == "isometric"]
     vented = _vented_baselines(points)
     out = []
     for p in points:
-        if p.protocol != "isotonic" or p.role != "active":
+        if p.protocol not in MOVING or p.role != "active":
             out.append(p)
             continue
         total = p.total_force_n if p.total_force_n is not None else p.force_n
