@@ -183,7 +183,7 @@ def bad(tmp_path_factory):
     return _bad_files(tmp_path_factory.mktemp("bad"))
 
 
-@pytest.mark.parametrize("kind", ["no trials", "trial 16 fails", "text cell", "time back"])
+@pytest.mark.parametrize("kind", ["no trials", "text cell", "time back"])
 def test_a_bad_file_fails_with_the_whole_files_one_line_error(bad, kind):
     entry = _entry(bad[kind])
     whole = extract_entry(entry, OPTIONS)
@@ -191,6 +191,19 @@ def test_a_bad_file_fails_with_the_whole_files_one_line_error(bad, kind):
     record = split.split_entry(entry, OPTIONS, 10)
     assert whole["status"] == "failed" and whole["points"] == [] and "\n" not in whole["error"]
     _same(record, whole)
+
+
+def test_a_trial_without_a_point_is_skipped_in_a_later_range_as_in_the_whole_file(bad):
+    """Fifteen holds and a release that never moves (classified a ramp): the 16th trial gives no point;
+    the recording keeps the other fifteen and lists it as skipped, split as whole."""
+    entry = _entry(bad["trial 16 fails"])
+    whole = extract_entry(entry, OPTIONS)
+    record = split.split_entry(entry, OPTIONS, 10)
+    assert whole["status"] == "ok" and len(whole["points"]) == 15
+    assert len(whole["skipped"]) == 1 and whole["skipped"][0].startswith("trial stim 16")
+    _same(record, whole)
+    strict = extract_entry(entry, PipelineOptions(extract=ExtractOptions(strict=True)))
+    assert strict["status"] == "failed" and "trial stim 16" in strict["error"]
 
 
 def test_two_bad_cells_are_named_as_the_whole_files_chunks_name_them(files, tmp_path, monkeypatch):
@@ -246,7 +259,7 @@ def manifest(tmp_path_factory, bad):
         for name, path in _recordings(root / actuator, seed, actuator, pressure).items():
             rows.append(f"{actuator}/{path.name},{actuator},{pressure} kPa,{name}")
     bad_copy = root / "mixed.csv"
-    bad_copy.write_bytes(bad["trial 16 fails"].read_bytes())
+    bad_copy.write_bytes(bad["text cell"].read_bytes())
     rows.append("mixed.csv,pam-a,600 kPa,mixed")
     path = root / "manifest.csv"
     path.write_text("file,actuator,condition,trial\n" + "\n".join(rows) + "\n", encoding="utf-8")
@@ -285,7 +298,7 @@ def test_a_split_study_on_dask_is_the_unsplit_study_bit_for_bit(manifest, unspli
     pytest.importorskip("distributed")
     result = ad.study(manifest, lo=LO_M, split_rows=1200, workers=2)
     failed = [r for r in result.records if r["status"] == "failed"]
-    assert len(failed) == 1 and "trial stim 16" in failed[0]["error"]
+    assert len(failed) == 1 and failed[0]["entry"]["file"].endswith("mixed.csv")
     pd.testing.assert_frame_equal(_table(result), _table(unsplit), check_exact=True)
     pd.testing.assert_frame_equal(_groups(result), _groups(unsplit), check_exact=True)
 

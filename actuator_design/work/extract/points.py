@@ -238,15 +238,17 @@ def extract_table(table, *, protocol: str = "auto", window=None, settings: Extra
     -------
     Extraction
         Points in trial order (isometric points passive-subtracted where unactivated data exist) and
-        the skipped (work-loop) trials.
+        the skipped trials: work loops, and trials without a steady state (with the reason, which
+        names the trial).
 
     Raises
     ------
     UsageError
         Unknown protocol.
     ValidationError
-        Missing columns, no trials, a window outside the data, a trial without a steady state (the
-        message names the trial), a warning under ``settings.strict``, or only work-loop trials.
+        Missing columns, no trials, a window outside the data, an explicit window or (under
+        ``settings.strict``) a trial without a steady state, a warning under ``settings.strict``, or
+        no trial that gave a point.
     """
     settings = settings or ExtractSettings()
     meta = table.attrs.get("actuator_design") or {}
@@ -338,7 +340,13 @@ def _extract_columns(columns, meta, trials, auto_trials, protocol, fallback, set
                                         f"trial {trial.trial} is a work-loop trial ({evidence}); a work loop gives "
                                         "no steady-state point: analyse it with `actuator-design workloop`"))
             continue
-        point = _one_point(kind, evidence, data, trial, settings, source, unit, context, columns["force"])
+        try:
+            point = _one_point(kind, evidence, data, trial, settings, source, unit, context, columns["force"])
+        except ValidationError as exc:
+            if trial.explicit or settings.strict:     # a window asked for, or strict: the recording fails
+                raise
+            skipped.append(SkippedTrial(source, trial.trial, kind, evidence, exc.message))
+            continue
         if point.warnings and settings.strict:
             raise ValidationError(f"trial {trial.trial} refused under strict: {point.warnings[0]}", source=source)
         (iso if point.protocol == "isometric" else others).append(point)
