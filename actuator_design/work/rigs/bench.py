@@ -17,7 +17,7 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
-from actuator_design.errors import ActuatorDesignError, OutputError, UsageError, ValidationError
+from actuator_design.errors import ActuatorDesignError, InputFileError, OutputError, UsageError, ValidationError
 from actuator_design.csvcells import csv_cell, json_for_csv
 from actuator_design.outputs import atomic_path, check_output_path
 from actuator_design.work.rigs import csv_generic, detect, mapping as mapping_mod, parquet, tidy
@@ -307,6 +307,19 @@ def _stream_arrays(prepared: Sequence[PreparedFile], chunksize: int):
         if rows == 0:
             raise ValidationError("file has a header but no data rows; export the recording again with "
                                   "its data", source=source.path)
+        _check_unchanged(source)
+
+
+def _check_unchanged(source: RigSource) -> None:
+    """Refuse a file whose size changed since it was probed: a rig still writing it (its rows so far
+    would be taken for the whole recording). A source with no file on disk (a DataFrame) has none."""
+    try:
+        size = os.stat(source.path).st_size
+    except OSError:
+        return
+    if size != source.probe.size:
+        raise InputFileError(f"changed while it was read (it had {source.probe.size} bytes and now has {size}); "
+                             "it may still be being written: read it once the rig has finished", source=source.path)
 
 
 def iter_bench_chunks(path, *, chunksize: int = DEFAULT_CHUNKSIZE, format=None, mapping=None,
