@@ -35,7 +35,7 @@ from actuator_design.work.extract import pressure_steps, release_or_ramp
 from actuator_design.work.extract.protocol import metadata_protocol
 from actuator_design.work.extract.signals import mean, median, percentiles
 from actuator_design.work.extract.trialdata import TrialData
-from actuator_design.work.extract.trials import FLOAT_COLUMNS, require_time, table_columns, trials_of
+from actuator_design.work.extract.trials import FLOAT_COLUMNS, require_time, sample_rate, table_columns, trials_of
 
 PROTOCOL_CHOICES = ("auto",) + PROTOCOLS
 WORK_LOOP = "work loop"
@@ -67,25 +67,6 @@ class ExtractSettings:
     at_length_m: float | None = None
     strict: bool = False
     subtract_passive: bool = True
-
-
-def sample_rate(meta: dict, time: np.ndarray, source) -> float:
-    """The sample rate [Hz] extraction uses: the metadata's ``sample_rate_hz``, else one over the median
-    positive step of ``time`` [s] (the whole recording's time column).
-
-    Raises
-    ------
-    ValidationError
-        No rate in the metadata and time does not advance.
-    """
-    rate = meta.get("sample_rate_hz")
-    if rate:
-        return float(rate)
-    dt = np.diff(time)
-    dt = dt[dt > 0]
-    if not dt.size:
-        raise ValidationError("cannot tell the sample rate (time does not advance)", source=source)
-    return 1.0 / median(dt)
 
 
 def classify(data, rate_hz: float) -> tuple[str, str]:

@@ -23,7 +23,7 @@ import numpy as np
 from actuator_design.errors import ValidationError
 from actuator_design.work.extract import pressure_steps
 from actuator_design.work.extract.protocol import STIMULUS_KINDS, protocol_events
-from actuator_design.work.extract.signals import run_bounds
+from actuator_design.work.extract.signals import median, run_bounds
 
 #: Pulses of the stim channel closer than this [s] belong to one stimulus train (a tetanus).
 STIM_MERGE_GAP_S = 0.1
@@ -281,7 +281,8 @@ def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[T
         for a, b in zip(np.concatenate(([0], change)), np.concatenate((change, [len(trial_ids)]))):
             trials.append(Trial(int(trial_ids[a]), int(a), int(b), int(a), int(b), "trial column"))
         if "activation" in columns and meta.get("activation_unit") == "Pa":
-            trials = [_stepped(t, columns, time, meta) for t in trials]
+            rate = sample_rate(meta, time, source)
+            trials = [_stepped(t, columns, rate) for t in trials]
         return trials
     steps = _protocol_trials(protocol_events(meta.get("protocol")))
     if steps:
@@ -293,7 +294,7 @@ def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[T
     if "stim" in columns and float(np.max(columns["stim"])) > 0:
         return _from_stim(time, np.asarray(columns["stim"], dtype=float))
     if "activation" in columns and meta.get("activation_unit") == "Pa":
-        found = _from_pressure(columns, time, meta)
+        found = _from_pressure(columns, sample_rate(meta, time, source))
         if found:
             return found
     raise ValidationError("no trials found: the table has no trial ids, its protocol has no stimulus step, "
@@ -302,12 +303,31 @@ def trials_of(columns: dict, meta: dict, *, windows=None, source=None) -> list[T
                           "activation=<channel>, or give --window T0:T1", source=source)
 
 
-def _stepped(trial: Trial, columns, time, meta) -> Trial:
+def sample_rate(meta: dict, time: np.ndarray, source) -> float:
+    """The sample rate [Hz] extraction uses: the metadata's ``sample_rate_hz``, else one over the median
+    positive step of ``time`` [s] (the whole recording's time column).
+
+    Raises
+    ------
+    ValidationError
+        No rate in the metadata and time does not advance.
+    """
+    rate = meta.get("sample_rate_hz")
+    if rate:
+        return float(rate)
+    dt = np.diff(time)
+    dt = dt[dt > 0]
+    if not dt.size:
+        raise ValidationError("cannot tell the sample rate (time does not advance)", source=source)
+    return 1.0 / median(dt)
+
+
+def _stepped(trial: Trial, columns, rate: float) -> Trial:
     """A trial-column trial of a pneumatic recording whose pressure steps once inside it, after a vented
     start: its active segment is the step, its vented start the baseline (:mod:`.pressure_steps`);
     any other trial as it is (a 0 kPa hold, a pressure held throughout)."""
     a, b = trial.start, trial.stop
-    found = _from_pressure({c: columns[c][a:b] for c in ("activation", "length") if c in columns}, time[a:b], meta)
+    found = _from_pressure({c: columns[c][a:b] for c in ("activation", "length") if c in columns}, rate)
     if len(found) != 1 or found[0].active_start < 5:
         return trial
     step = found[0]
@@ -315,9 +335,8 @@ def _stepped(trial: Trial, columns, time, meta) -> Trial:
                  f"{pressure_steps.DETECTION} in a trial column", evidence=step.evidence)
 
 
-def _from_pressure(columns, time, meta) -> list[Trial]:
-    """Trials of a pneumatic recording: one per pressure step (:mod:`.pressure_steps`)."""
-    rate = meta.get("sample_rate_hz") or (1.0 / float(np.median(np.diff(time))) if len(time) > 1 else 1.0)
+def _from_pressure(columns, rate: float) -> list[Trial]:
+    """Trials of a pneumatic recording at ``rate`` [Hz]: one per pressure step (:mod:`.pressure_steps`)."""
     length = np.asarray(columns["length"], dtype=float) if "length" in columns else None
     found = pressure_steps.pressure_steps(np.asarray(columns["activation"], dtype=float), length, float(rate))
     return [Trial(f"pressure {k + 1}", start, stop, a, b, pressure_steps.DETECTION, evidence=evidence)
